@@ -1,0 +1,140 @@
+"""Exception hierarchy of pacro.
+
+Every error the library raises on purpose derives from :class:`PacroError`. Each subclass carries
+the data that describe what went wrong (the field, the value, the allowed range or choices), so
+that callers can react programmatically and the CLI can print a one-line message.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+
+class PacroError(Exception):
+    """Root of all pacro errors."""
+
+
+class InputError(PacroError):
+    """Bad user input: a wrong name, a malformed file, a value out of range.
+
+    The CLI maps this family to exit code 2.
+    """
+
+
+class ParameterError(InputError, ValueError):
+    """A parameter of a dataclass is invalid.
+
+    Attributes:
+        field: Name of the offending field (dotted for nested parameters).
+        value: The rejected value.
+        allowed: Human-readable description of what is allowed.
+    """
+
+    def __init__(self, field: str, value: Any, allowed: str) -> None:
+        self.field = field
+        self.value = value
+        self.allowed = allowed
+        super().__init__(f"invalid {field} = {value!r}: must be {allowed}")
+
+
+class UnknownNameError(InputError, KeyError):
+    """A name (mount, configuration, preset, task, ...) is not one of the known choices.
+
+    Attributes:
+        kind: What kind of name it is (e.g. ``"mount"``).
+        name: The unknown name.
+        choices: The valid names.
+    """
+
+    def __init__(self, kind: str, name: str, choices: Iterable[str]) -> None:
+        self.kind = kind
+        self.name = name
+        self.choices = tuple(choices)
+        super().__init__(f"unknown {kind} {name!r}; valid choices: {', '.join(self.choices)}")
+
+    def __str__(self) -> str:  # KeyError would add quotes around the message
+        return self.args[0]
+
+
+class ModelFileError(InputError):
+    """A robot description file is missing, malformed or rejected by its parser.
+
+    Attributes:
+        path: The file (or ``"<string>"`` for in-memory text).
+        problem: What is wrong with it.
+    """
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path = path
+        self.problem = problem
+        super().__init__(f"{path}: {problem}")
+
+
+class JointMatchError(InputError):
+    """The joints of two robot descriptions cannot be matched.
+
+    Attributes:
+        only_first: Joint names found only in the first description.
+        only_second: Joint names found only in the second description.
+        type_mismatch: Joint names whose types differ, with both types.
+    """
+
+    def __init__(
+        self,
+        only_first: Iterable[str],
+        only_second: Iterable[str],
+        type_mismatch: Iterable[str] = (),
+    ) -> None:
+        self.only_first = tuple(only_first)
+        self.only_second = tuple(only_second)
+        self.type_mismatch = tuple(type_mismatch)
+        parts = []
+        if self.only_first:
+            parts.append(f"only in URDF: {', '.join(self.only_first)}")
+        if self.only_second:
+            parts.append(f"only in MJCF: {', '.join(self.only_second)}")
+        if self.type_mismatch:
+            parts.append(f"different types: {', '.join(self.type_mismatch)}")
+        super().__init__("joints cannot be matched (" + "; ".join(parts) + ")")
+
+
+class TrajectoryFileError(InputError):
+    """A user trajectory file is missing or malformed.
+
+    Attributes:
+        path: The file.
+        row: The 1-based data row at fault, or ``None`` for file-level problems.
+        problem: What is wrong.
+    """
+
+    def __init__(self, path: str, problem: str, row: int | None = None) -> None:
+        self.path = path
+        self.row = row
+        self.problem = problem
+        where = f"{path}, row {row}" if row is not None else path
+        super().__init__(f"{where}: {problem}")
+
+
+class BarrierDomainError(PacroError, ValueError):
+    """A strict log barrier was evaluated outside its domain (at or beyond its bound).
+
+    Attributes:
+        index: Component index at fault.
+        value: The value of the component.
+        bound: The bound it reached or crossed.
+    """
+
+    def __init__(self, index: int, value: float, bound: float) -> None:
+        self.index = index
+        self.value = value
+        self.bound = bound
+        super().__init__(
+            f"log barrier evaluated outside its domain: component {index} = {value:.6g} "
+            f"is not strictly inside the bound {bound:.6g}; use the relaxed barrier for "
+            "infeasible iterates"
+        )
+
+
+class SolverError(PacroError, RuntimeError):
+    """An optimal-control solve failed in a way that leaves no usable result."""

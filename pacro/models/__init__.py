@@ -1,0 +1,66 @@
+"""Model layer: one parametric WAM + pendulum description -> matching URDF and MJCF."""
+
+from ._spec import Frame, Geometry, Inertial, Joint, Link, Pose, RobotDescription
+from .configurations import CONFIGURATIONS, Configuration, configurations_for, get_configuration
+from .loaders import (
+    ModelFiles,
+    generate,
+    load_mujoco,
+    load_mujoco_xml,
+    load_pinocchio,
+    load_pinocchio_urdf,
+    write_atomic,
+    write_model_files,
+)
+from .mjcf import MjcfOptions, to_mjcf, to_scene_mjcf
+from .urdf import to_urdf
+from .wam import (
+    ARM_JOINTS,
+    FRAMES,
+    IDENTIFIED_FRICTION,
+    MOUNTS,
+    PENDULUM_JOINTS,
+    PRESETS,
+    TORQUE_LIMITS,
+    PendulumParams,
+    WamParams,
+    build_wam,
+    preset_params,
+)
+
+__all__ = [
+    "ARM_JOINTS",
+    "CONFIGURATIONS",
+    "FRAMES",
+    "IDENTIFIED_FRICTION",
+    "MOUNTS",
+    "PENDULUM_JOINTS",
+    "PRESETS",
+    "TORQUE_LIMITS",
+    "Configuration",
+    "Frame",
+    "Geometry",
+    "Inertial",
+    "Joint",
+    "Link",
+    "MjcfOptions",
+    "ModelFiles",
+    "PendulumParams",
+    "Pose",
+    "RobotDescription",
+    "WamParams",
+    "build_wam",
+    "configurations_for",
+    "generate",
+    "get_configuration",
+    "load_mujoco",
+    "load_mujoco_xml",
+    "load_pinocchio",
+    "load_pinocchio_urdf",
+    "preset_params",
+    "to_mjcf",
+    "to_scene_mjcf",
+    "to_urdf",
+    "write_atomic",
+    "write_model_files",
+]
