@@ -1,0 +1,22 @@
+"""Validation: prove that a URDF and an MJCF describe the same robot, and say where they differ."""
+
+from ._pair import FramePair, MatchedJoint, ModelPair
+from .convert import mjcf_from_urdf
+from .core import BUILTIN_FRAMES, builtin_setups, validate_builtin, validate_files, validate_pair
+from .report import QuantityResult, Tolerances, ValidationReport, ValidationSettings
+
+__all__ = [
+    "BUILTIN_FRAMES",
+    "FramePair",
+    "MatchedJoint",
+    "ModelPair",
+    "QuantityResult",
+    "Tolerances",
+    "ValidationReport",
+    "ValidationSettings",
+    "builtin_setups",
+    "mjcf_from_urdf",
+    "validate_builtin",
+    "validate_files",
+    "validate_pair",
+]
