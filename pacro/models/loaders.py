@@ -142,7 +142,8 @@ def load_pinocchio_urdf(urdf: str | os.PathLike, *, is_text: bool = False):
     try:
         model = pin.buildModelFromXML(text)
     except (RuntimeError, ValueError) as e:
-        raise ModelFileError(source, f"Pinocchio rejects the URDF: {e}") from e
+        message = "; ".join(line.strip() for line in str(e).splitlines() if line.strip())
+        raise ModelFileError(source, f"Pinocchio rejects the URDF: {message}") from e
     for name, value in armature.items():
         if model.existJointName(name):
             jid = model.getJointId(name)
@@ -162,11 +163,16 @@ def load_mujoco_xml(mjcf: str | os.PathLike, *, is_text: bool = False, assets=No
     if not is_text and not Path(mjcf).is_file():
         raise ModelFileError(source, "no such file")
     try:
+        ET.fromstring(str(mjcf)) if is_text else ET.parse(str(mjcf))
+    except ET.ParseError as e:
+        raise ModelFileError(source, f"malformed XML: {e}") from e
+    try:
         if is_text:
             return mujoco.MjModel.from_xml_string(str(mjcf), assets or {})
         return mujoco.MjModel.from_xml_path(str(mjcf))
     except ValueError as e:
-        raise ModelFileError(source, f"MuJoCo cannot compile it: {str(e).strip()}") from e
+        message = "; ".join(line.strip() for line in str(e).splitlines() if line.strip())
+        raise ModelFileError(source, f"MuJoCo cannot compile it: {message}") from e
 
 
 def load_pinocchio(params: WamParams | None = None):

@@ -1,4 +1,4 @@
-"""Open-loop rollout: the same torques applied in MuJoCo and in a Pinocchio replica of its integrator."""
+"""Open-loop rollout: the same torques in MuJoCo and in a Pinocchio replica of its integrator."""
 
 from __future__ import annotations
 
