@@ -243,5 +243,216 @@ def validate_models(
     # fmt: skip
 
 
+# -- closed-loop runs ------------------------------------------------------------------------
+
+
+def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Options shared by the run commands."""
+    from .control import CONTROLLERS, STRATEGIES
+    from .models import CONFIGURATIONS
+
+    opts = [
+        click.option("--config", "configuration", type=click.Choice(list(CONFIGURATIONS)),
+                     default="rotated", show_default=True, help="Initial configuration."),
+        click.option("--preset", type=click.Choice(PRESETS), default="default",
+                     show_default=True, help="Model preset."),
+        click.option("--controller", type=click.Choice(CONTROLLERS), default="pmpc",
+                     show_default=True, help="pmpc: preplanned MPC; mpc: plain MPC."),
+        click.option("--horizon", type=click.IntRange(min=1), default=20, show_default=True,
+                     help="MPC nodes H."),
+        click.option("--factor", type=click.IntRange(min=1), default=4, show_default=True,
+                     help="Integration factor f (node dt = f x 2 ms)."),
+        click.option("--strategy", type=click.Choice(STRATEGIES), default="fast",
+                     show_default=True, help="fast: pacro's; baseline: the report's solving."),
+        click.option("--max-iterations", type=click.IntRange(min=1), default=None,
+                     help="Solver iterations per control step (default: the strategy's)."),
+        click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
+                     show_default=True, help="Simulated time [s]."),
+        click.option("--fall-angle", type=click.FloatRange(0, 180, min_open=True), default=45.0,
+                     show_default=True, help="Tilt [deg] that counts as a fall."),
+        click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
+                     help="Write summary.json, run.npz and PNG plots here."),
+        click.option("--no-plots", is_flag=True, help="With --out: skip the PNG plots."),
+    ]  # fmt: skip
+    for opt in reversed(opts):
+        func = opt(func)
+    return func
+
+
+def _execute(
+    task,
+    configuration: str,
+    preset: str,
+    controller: str,
+    horizon: int,
+    factor: int,
+    strategy: str,
+    max_iterations: int | None,
+    duration: float,
+    fall_angle: float,
+    out_dir: Path | None,
+    no_plots: bool,
+) -> None:
+    from .control import MpcSettings, RunConfig, run, save_run
+
+    config = RunConfig(
+        configuration=configuration,
+        preset=preset,
+        controller=controller,
+        mpc=MpcSettings(
+            horizon=horizon, factor=factor, strategy=strategy, max_iterations=max_iterations
+        ),
+        duration=duration,
+        fall_angle_deg=fall_angle,
+    )
+    result = run(task, config)
+    m = result.metrics
+    window = "last 0.6 s" if task.kind == "setpoint" else "whole run"
+    rows = [
+        ("task", result.summary()["task"] + " " + ", ".join(
+            f"{k}={v}" for k, v in result.summary()["task_settings"].items())),
+        ("controller", f"{controller} ({strategy}), H={horizon}, f={factor}, "
+                       f"config={configuration}, preset={preset}"),
+        (f"position error ({window})", f"{m.position_error_m:.4g} m"),
+        (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"),
+        ("fell", f"{'YES: ' + result.reason if result.fell else 'no'}"),
+        ("solver time (online)", f"{m.solver_time_s:.3f} s over {m.solves} solves"),
+        ("per solve median / p95 / max", f"{m.solve_time_median_s * 1e3:.2f} / "
+         f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),
+        ("iterations per solve", f"{m.iterations_mean:.2f}"),
+        ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),
+        ("real-time factor", f"{m.real_time_factor:.2f}"),
+        ("preplan time (offline)", f"{result.preplan_time_s:.3f} s"),
+    ]  # fmt: skip
+    width = max(len(r[0]) for r in rows)
+    for name, value in rows:
+        click.echo(f"{name:<{width}}  {value}")
+    if out_dir is not None:
+        for path in save_run(result, out_dir, plots=not no_plots):
+            click.echo(f"wrote {path}")
+    if result.fell:
+        click.get_current_context().exit(EXIT_FAILED)
+
+
+@main.command("run-setpoint")
+@click.option("--direction", type=click.Choice(["x", "y", "z"]), default="x", show_default=True)
+@click.option(
+    "--distance",
+    type=click.FloatRange(min=0),
+    default=0.1,
+    show_default=True,
+    help="Step length [m].",
+)
+@click.option("--orientation", type=click.Choice(["-1", "1"]), default="-1", show_default=True)
+@run_options
+@_handle_errors
+def run_setpoint(direction: str, distance: float, orientation: str, **opts: Any) -> None:
+    """Reach a setpoint relative to the initial tip while balancing (report experiment 1).
+
+    The defaults are the report's headline experiment: PMPC, rotated, (x, 0.1, -1), f=4, H=20.
+    """
+    from .control import SetpointTask
+
+    _execute(SetpointTask(direction, distance, int(orientation)), **opts)
+
+
+@main.command("run-circle")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
+@click.option(
+    "--omega",
+    type=int,
+    default=4,
+    show_default=True,
+    help="Revolutions in the run; the sign sets the direction.",
+)
+@click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
+@click.option(
+    "--ramp",
+    "ramp_time",
+    type=click.FloatRange(min=0),
+    default=0.0,
+    show_default=True,
+    help="Smooth ramp-in time [s].",
+)
+@run_options
+@_handle_errors
+def run_circle(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:
+    """Follow a circle through the initial tip (report experiment 2)."""
+    from .control import CircleTask
+
+    _execute(CircleTask(radius, omega, plane, ramp_time), **opts)
+
+
+@main.command("run-spiral")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
+@click.option(
+    "--height", type=float, default=0.12, show_default=True, help="Peak height at half time [m]."
+)
+@click.option(
+    "--omega",
+    type=int,
+    default=2,
+    show_default=True,
+    help="Revolutions in the run; the sign sets the direction.",
+)
+@click.option("--plane", type=click.Choice(["xy", "xz", "yz"]), default="xy", show_default=True)
+@click.option(
+    "--ramp",
+    "ramp_time",
+    type=click.FloatRange(min=0),
+    default=0.0,
+    show_default=True,
+    help="Smooth ramp-in time [s].",
+)
+@run_options
+@_handle_errors
+def run_spiral(
+    radius: float, height: float, omega: int, plane: str, ramp_time: float, **opts: Any
+) -> None:
+    """Follow a spiral through the initial tip (report experiment 2)."""
+    from .control import SpiralTask
+
+    _execute(SpiralTask(radius, height, omega, plane, ramp_time), **opts)
+
+
+@main.command("run-figure-eight")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Half width [m].")
+@click.option("--omega", type=int, default=2, show_default=True, help="Loops in the run.")
+@click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
+@click.option(
+    "--ramp",
+    "ramp_time",
+    type=click.FloatRange(min=0),
+    default=0.0,
+    show_default=True,
+    help="Smooth ramp-in time [s].",
+)
+@run_options
+@_handle_errors
+def run_figure_eight(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:
+    """Follow a figure eight through the initial tip."""
+    from .control import FigureEightTask
+
+    _execute(FigureEightTask(radius, omega, plane, ramp_time), **opts)
+
+
+@main.command("run-trajectory")
+@click.argument("file", type=click.Path(path_type=Path))
+@click.option(
+    "--relative",
+    is_flag=True,
+    help="Positions are offsets from the initial tip (default: world positions).",
+)
+@run_options
+@_handle_errors
+def run_trajectory(file: Path, relative: bool, **opts: Any) -> None:
+    """Follow a user trajectory: a CSV (header allowed) or NPY file of t, x, y, z rows."""
+    from .control import FileTask
+    from .control.trajectories import load_trajectory
+
+    load_trajectory(file)  # validate the file before any planning
+    _execute(FileTask(str(file), relative), **opts)
+
+
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

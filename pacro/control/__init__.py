@@ -1,0 +1,63 @@
+"""Control: Crocoddyl FDDP with log-barrier costs, MPC and preplanned MPC in closed loop."""
+
+from .actuation import ACTUATIONS, ActuationModelSelection
+from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
+from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
+from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
+from .output import save_run
+from .preplan import Preplan, PreplanSettings, preplan
+from .problem import CostWeights, ProblemFactory, ProblemSettings, upright_rotation
+from .run import CONTROLLERS, RunConfig, RunResult, run
+from .simulation import FALL_ANGLE_DEG, SimulationRecord, pendulum_angle_deg, simulate
+from .tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task
+from .trajectories import (
+    Trajectory,
+    circle,
+    figure_eight,
+    load_trajectory,
+    setpoint,
+    spiral,
+)
+
+__all__ = [
+    "ACTUATIONS",
+    "CONTROLLERS",
+    "FALL_ANGLE_DEG",
+    "SETPOINT_WINDOW",
+    "STRATEGIES",
+    "ActivationModelLogBarrier",
+    "ActuationModelSelection",
+    "CircleTask",
+    "CostWeights",
+    "FigureEightTask",
+    "FileTask",
+    "LogBarrier",
+    "Metrics",
+    "MpcController",
+    "MpcSettings",
+    "Preplan",
+    "PreplanSettings",
+    "ProblemFactory",
+    "ProblemSettings",
+    "RunConfig",
+    "RunResult",
+    "SetpointTask",
+    "SimulationRecord",
+    "SolveStats",
+    "SpiralTask",
+    "Task",
+    "Trajectory",
+    "barrier_value",
+    "circle",
+    "figure_eight",
+    "load_trajectory",
+    "pendulum_angle_deg",
+    "preplan",
+    "run",
+    "save_run",
+    "setpoint",
+    "simulate",
+    "spiral",
+    "tracking_errors",
+    "upright_rotation",
+]

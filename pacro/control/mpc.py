@@ -1,0 +1,241 @@
+"""Receding-horizon controllers: MPC and preplanned MPC (PMPC) on Crocoddyl's BoxFDDP."""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import crocoddyl
+import numpy as np
+
+from ..exceptions import ParameterError, UnknownNameError
+from .problem import N_ARM, ProblemFactory, ProblemSettings
+from .trajectories import Trajectory
+
+STRATEGIES: tuple[str, ...] = ("fast", "baseline")
+"""``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
+iterations per solve, default stopping threshold); ``fast``: pacro's real-time iteration."""
+
+
+@dataclass(frozen=True)
+class MpcSettings:
+    """Receding-horizon settings.
+
+    Attributes:
+        horizon: Number of nodes H.
+        factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
+        strategy: ``"fast"`` or ``"baseline"`` (see :data:`STRATEGIES`).
+        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, 3 for fast).
+        warmup_iterations: Iterations of the first solve at reset (not counted as online time).
+        feedback: Apply the solver's feedback gains at the simulation rate between solves
+            (``None``: on for fast, off for baseline).
+        sim_dt: Simulation (MuJoCo) timestep [s].
+        tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each instead of
+            ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
+            half the horizon for fast, none for baseline).
+        tail_factor: Integration factor of the tail nodes (``None``: 2 x factor).
+        angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
+        angle_margin: PMPC: added to the bound [rad].
+        problem: Problem formulation (``None``: the strategy's default).
+    """
+
+    horizon: int = 20
+    factor: int = 4
+    strategy: str = "fast"
+    max_iterations: int | None = None
+    warmup_iterations: int = 100
+    feedback: bool | None = None
+    sim_dt: float = 0.002  # [s]
+    tail_nodes: int | None = None
+    tail_factor: int | None = None
+    angle_beta: float = 1.0
+    angle_margin: float = 0.002  # [rad]
+    problem: ProblemSettings | None = None
+
+    def __post_init__(self) -> None:
+        if self.strategy not in STRATEGIES:
+            raise UnknownNameError("strategy", self.strategy, STRATEGIES)
+        for name in ("horizon", "factor", "warmup_iterations"):
+            value = getattr(self, name)
+            if not (isinstance(value, int) and value >= 1):
+                raise ParameterError(name, value, "an integer >= 1")
+        if self.max_iterations is not None and not (
+            isinstance(self.max_iterations, int) and self.max_iterations >= 1
+        ):
+            raise ParameterError("max_iterations", self.max_iterations, "an integer >= 1")
+        if self.tail_nodes is not None and not (
+            isinstance(self.tail_nodes, int) and 0 <= self.tail_nodes < self.horizon
+        ):
+            raise ParameterError("tail_nodes", self.tail_nodes, f"in [0, {self.horizon - 1}]")
+        if self.tail_factor is not None and not (
+            isinstance(self.tail_factor, int) and self.tail_factor >= 1
+        ):
+            raise ParameterError("tail_factor", self.tail_factor, "an integer >= 1")
+        for name in ("sim_dt", "angle_beta"):
+            value = getattr(self, name)
+            if not (math.isfinite(value) and value > 0):
+                raise ParameterError(name, value, "a finite number > 0")
+
+    @property
+    def node_dt(self) -> float:
+        """Duration of the first node(s) [s]."""
+        return self.factor * self.sim_dt
+
+    @property
+    def node_factors(self) -> list[int]:
+        """Duration of each node in simulation steps."""
+        n_tail = self.tail_nodes
+        if n_tail is None:
+            n_tail = self.horizon // 2 if self.strategy == "fast" else 0
+        tail = self.tail_factor or 2 * self.factor
+        return [self.factor] * (self.horizon - n_tail) + [tail] * n_tail
+
+    @property
+    def lookahead(self) -> float:
+        """Time covered by the horizon [s]."""
+        return sum(self.node_factors) * self.sim_dt
+
+    @property
+    def iterations(self) -> int:
+        """Iteration budget per online solve."""
+        if self.max_iterations is not None:
+            return self.max_iterations
+        return 100 if self.strategy == "baseline" else 3
+
+    @property
+    def use_feedback(self) -> bool:
+        """Whether feedback gains are applied between solves."""
+        return self.feedback if self.feedback is not None else self.strategy == "fast"
+
+    @property
+    def problem_settings(self) -> ProblemSettings:
+        """The problem formulation actually used."""
+        if self.problem is not None:
+            return self.problem
+        if self.strategy == "baseline":
+            return ProblemSettings(actuation="full")
+        return ProblemSettings()
+
+
+@dataclass
+class SolveStats:
+    """Per-solve statistics, filled in by the controller.
+
+    Attributes:
+        times: Wall time of each online solve [s] (reference update + solve).
+        iterations: Solver iterations of each solve.
+        costs: Cost after each solve.
+    """
+
+    times: list[float] = field(default_factory=list)
+    iterations: list[int] = field(default_factory=list)
+    costs: list[float] = field(default_factory=list)
+
+
+class MpcController:
+    """MPC (tracking a tip trajectory) or PMPC (plus the preplanned angle bounds).
+
+    Built once; :meth:`reset` warm-starts it at an initial state, :meth:`step` returns the arm
+    torques for the current MuJoCo state and time. Problems, data and the solver are created in
+    the constructor; the loop only updates references and warm starts.
+
+    Args:
+        factory: Problem factory of the robot.
+        reference: Tip trajectory to follow.
+        settings: Horizon, factor, strategy.
+        angle_profile: PMPC: per-simulation-step absolute rotation vector of the preplanned
+            pendulum (N x 3); ``None`` for plain MPC.
+    """
+
+    def __init__(self, factory: ProblemFactory, reference: Trajectory, settings: MpcSettings,
+                 angle_profile: np.ndarray | None = None) -> None:  # fmt: skip
+        if abs(reference.dt - settings.sim_dt) > 1e-12:
+            raise ParameterError("reference.dt", reference.dt, f"= sim_dt ({settings.sim_dt})")
+        self.factory = factory
+        self.settings = settings
+        self.reference = reference
+        h = settings.horizon
+        factors = settings.node_factors
+        # Simulation-step offset of each node (and the terminal one) from the solve time.
+        self._offsets = np.concatenate([[0], np.cumsum(factors)]).astype(int)
+        # Targets for every simulation step plus one horizon beyond the end (held).
+        n_total = reference.t.size + int(self._offsets[-1]) + 1
+        self._targets = reference.at(np.arange(n_total) * settings.sim_dt)
+        self.pmpc = angle_profile is not None
+        if self.pmpc:
+            profile = np.abs(np.asarray(angle_profile, dtype=float))
+            pad = np.repeat(profile[-1:], n_total - profile.shape[0], axis=0)
+            bound = (
+                settings.angle_beta * np.vstack([profile, pad])[:n_total] + settings.angle_margin
+            )
+            self._angle_bounds = [crocoddyl.ActivationBounds(-b, b) for b in bound]
+        dts = [k * settings.sim_dt for k in factors]
+        self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
+        f = settings.factor
+        self.solver = crocoddyl.SolverBoxFDDP(self.problem)
+        self.nu = factory.nu
+        self.stats = SolveStats()
+        self._step = 0
+        self._u = np.zeros(N_ARM)
+        self._u0 = np.zeros(self.nu)
+        self._gain = np.zeros((self.nu, factory.state.ndx))
+        self._x_nominal = np.zeros((f + 1, factory.state.nx))
+
+    # -- internals --------------------------------------------------------------------------
+    def _set_references(self, sim_step: int) -> None:
+        offsets = self._offsets
+        for k, residual in enumerate(self.handles.tip):
+            residual.reference = self._targets[sim_step + offsets[k]]
+        if self.pmpc:
+            for k, activation in enumerate(self.handles.angle):
+                activation.bounds = self._angle_bounds[sim_step + offsets[k]]
+
+    def _solve(self, x: np.ndarray, sim_step: int, iterations: int, warm: bool) -> None:
+        self._set_references(sim_step)
+        self.problem.x0 = x
+        if warm:  # shift the previous solution by one node
+            xs = self.solver.xs
+            us = self.solver.us
+            xs = [x] + xs[2:] + [xs[-1]]
+            us = us[1:] + [us[-1]]
+        else:
+            xs = [x] * (self.settings.horizon + 1)
+            us = [self.factory.u_ref] * self.settings.horizon
+        self.solver.solve(xs, us, iterations, False)
+        self._u0[:] = self.solver.us[0]
+        if self.settings.use_feedback:
+            self._gain[:] = self.solver.K[0]
+            x_next = self.solver.xs[1]
+            f = self.settings.factor
+            for j in range(f + 1):  # nominal states between this solve and the next
+                self._x_nominal[j] = x + (j / f) * (x_next - x)
+
+    # -- public API -------------------------------------------------------------------------
+    def reset(self, x0: np.ndarray) -> None:
+        """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
+        self.stats = SolveStats()
+        self._step = 0
+        self._solve(np.asarray(x0, dtype=float), 0, self.settings.warmup_iterations, False)
+
+    def step(self, x: np.ndarray, t: float) -> np.ndarray:
+        """Arm torques for state ``x`` (q, v) at simulation time ``t`` [s].
+
+        Re-solves every ``factor`` calls (from the state given), holding the torque or applying
+        the feedback gains in between.
+        """
+        f = self.settings.factor
+        j = self._step % f
+        if j == 0:
+            start = time.perf_counter()
+            self._solve(x, self._step, self.settings.iterations, warm=True)
+            self.stats.times.append(time.perf_counter() - start)
+            self.stats.iterations.append(int(self.solver.iter))
+            self.stats.costs.append(float(self.solver.cost))
+            self._u[:] = self._u0[:N_ARM]
+        elif self.settings.use_feedback:
+            u = self._u0 - self._gain @ (x - self._x_nominal[j])
+            self._u[:] = u[:N_ARM]
+        self._step += 1
+        np.clip(self._u, self.factory.u_lb[:N_ARM], self.factory.u_ub[:N_ARM], out=self._u)
+        return self._u

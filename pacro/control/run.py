@@ -1,0 +1,184 @@
+"""One closed-loop experiment: model, task, (pre)planning, controller, MuJoCo, metrics."""
+
+from __future__ import annotations
+
+import logging
+import math
+import time
+from dataclasses import asdict, dataclass, field, replace
+
+import numpy as np
+
+from ..exceptions import ParameterError, UnknownNameError
+from ..models import get_configuration, load_mujoco, load_pinocchio, preset_params
+from .metrics import Metrics, solve_metrics, tracking_errors
+from .mpc import MpcController, MpcSettings
+from .preplan import Preplan, PreplanSettings, preplan
+from .problem import CostWeights, ProblemFactory, ProblemSettings
+from .simulation import FALL_ANGLE_DEG, SimulationRecord, simulate
+from .tasks import SetpointTask, Task
+
+log = logging.getLogger(__name__)
+
+CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc")
+
+
+@dataclass(frozen=True)
+class RunConfig:
+    """Settings of one run.
+
+    Attributes:
+        configuration: Named initial configuration (its mount selects the model).
+        preset: Model preset (``"default"`` or ``"report"``).
+        controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
+        mpc: Receding-horizon settings (horizon, factor, strategy, ...).
+        preplan: Offline plan settings (PMPC only). ``None``: the report's choice for the
+            task (setpoints: velocity penalty 0.5, crop at step 1500; paths: neither).
+        weights: Cost weights; ``None``: :meth:`CostWeights.setpoint` for plain MPC on a
+            setpoint, :meth:`CostWeights.tracking` otherwise.
+        preplan_weights: Cost weights of the offline plan; ``None``:
+            :meth:`CostWeights.setpoint` for setpoints (a gentle plan that the velocity
+            penalty smooths further), :meth:`CostWeights.tracking` for paths.
+        duration: Simulated time [s] (a file task uses the file's duration).
+        fall_angle_deg: Tilt that counts as a fall [deg].
+    """
+
+    configuration: str = "rotated"
+    preset: str = "default"
+    controller: str = "pmpc"
+    mpc: MpcSettings = field(default_factory=MpcSettings)
+    preplan: PreplanSettings | None = None
+    weights: CostWeights | None = None
+    preplan_weights: CostWeights | None = None
+    duration: float = 6.0  # [s]
+    fall_angle_deg: float = FALL_ANGLE_DEG  # [deg]
+
+    def __post_init__(self) -> None:
+        get_configuration(self.configuration)
+        if self.controller not in CONTROLLERS:
+            raise UnknownNameError("controller", self.controller, CONTROLLERS)
+        if not (math.isfinite(self.duration) and self.duration > 0):
+            raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Outcome of a run: data, figures, timings and status.
+
+    Attributes:
+        task: The task.
+        config: The settings.
+        record: Everything recorded at each MuJoCo step.
+        metrics: Errors and solver timings.
+        preplan_time_s: Wall time of the offline FDDP plan [s] (0 for plain MPC).
+        preplan: The plan (PMPC only).
+        fell: The pendulum fell or the simulation became unstable.
+        reason: Why the run stopped early ("" if it completed).
+        wall_time_s: Wall time of the whole run [s].
+        torque_limits: Arm torque limits of the model [N m].
+    """
+
+    task: Task
+    config: RunConfig
+    record: SimulationRecord
+    metrics: Metrics
+    preplan_time_s: float
+    preplan: Preplan | None
+    fell: bool
+    reason: str
+    wall_time_s: float
+    torque_limits: tuple[float, ...] = ()
+
+    @property
+    def passed(self) -> bool:
+        """The run completed without a fall."""
+        return not self.fell
+
+    def summary(self) -> dict:
+        """The figures and every setting, JSON-ready."""
+        m = asdict(self.metrics)
+        return {
+            "task": type(self.task).__name__.removesuffix("Task").lower(),
+            "task_settings": {k: v for k, v in asdict(self.task).items() if k != "kind"},
+            **m,
+            "fell": self.fell,
+            "reason": self.reason,
+            "preplan_time_s": self.preplan_time_s,
+            "simulated_time_s": float(self.record.t.size * self.config.mpc.sim_dt),
+            "wall_time_s": self.wall_time_s,
+            "settings": asdict(self.config),
+            "torque_limits": list(self.torque_limits),
+        }
+
+
+def _weights(task: Task, config: RunConfig) -> CostWeights:
+    if config.weights is not None:
+        return config.weights
+    if config.controller == "mpc" and isinstance(task, SetpointTask):
+        return CostWeights.setpoint()
+    return CostWeights.tracking()
+
+
+def _preplan_weights(task: Task, config: RunConfig) -> CostWeights:
+    if config.preplan_weights is not None:
+        return config.preplan_weights
+    return CostWeights.setpoint() if isinstance(task, SetpointTask) else CostWeights.tracking()
+
+
+def _preplan_settings(task: Task, config: RunConfig) -> PreplanSettings:
+    if config.preplan is not None:
+        return config.preplan
+    if isinstance(task, SetpointTask):
+        return PreplanSettings(node_dt=0.008)
+    return PreplanSettings(node_dt=0.008, velocity_penalty=0.0, crop_step=None)
+
+
+def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
+    """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
+
+    Args:
+        task: What the tip should do.
+        config: Settings (default: the report's headline PMPC run).
+        **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace (e.g.
+            ``pendulum=PendulumParams(length=0.4)``).
+
+    Returns:
+        The result; a fall is a result (``fell`` true, data kept up to the fall), not an error.
+    """
+    config = config or RunConfig()
+    start = time.perf_counter()
+    conf = get_configuration(config.configuration)
+    params = preset_params(config.preset, conf.mount, **model_overrides)
+    pin_model, mj_model = load_pinocchio(params), load_mujoco(params)
+    sim_dt = float(mj_model.opt.timestep)
+    mpc_settings = config.mpc
+    if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
+        mpc_settings = replace(mpc_settings, sim_dt=sim_dt)
+    q0 = np.array(conf.q)
+    x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
+    problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))
+    factory = ProblemFactory(pin_model, x0, np.array(params.torque_limits), problem)
+    target = task.build(factory.tip_position(x0), config.duration, sim_dt)
+    plan, reference, profile = None, target, None
+    if config.controller == "pmpc":
+        plan_factory = ProblemFactory(
+            pin_model,
+            x0,
+            np.array(params.torque_limits),
+            ProblemSettings(weights=_preplan_weights(task, config)),
+        )
+        plan = preplan(plan_factory, target, _preplan_settings(task, config))
+        log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
+        reference, profile = plan.tip, plan.rotation
+    controller = MpcController(factory, reference, replace(mpc_settings, problem=problem),
+                               angle_profile=profile)  # fmt: skip
+    steps = target.t.size
+    record = simulate(mj_model, controller, q0, target.p, steps, config.fall_angle_deg)
+    pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
+    timing = solve_metrics(controller.stats.times, controller.stats.iterations,
+                           record.t.size * sim_dt, mpc_settings.factor * sim_dt)  # fmt: skip
+    metrics = Metrics(pos, ang, window, **timing)
+    return RunResult(task, replace(config, mpc=replace(mpc_settings, problem=problem)),
+                     record, metrics, plan.solve_time if plan else 0.0, plan, record.fell,
+                     record.reason, time.perf_counter() - start,
+                     tuple(params.torque_limits))  # fmt: skip

@@ -1,0 +1,124 @@
+"""Closed loop: a controller's torques executed in MuJoCo at 500 Hz, like on the real robot."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Protocol
+
+import mujoco
+import numpy as np
+
+from ..exceptions import ParameterError
+
+FALL_ANGLE_DEG = 45.0
+"""Tilt [deg] beyond which the pendulum counts as fallen (the report: a mean error above 10 deg
+already means a crash; 45 deg is far outside anything a balancing controller recovers from)."""
+
+
+class Controller(Protocol):
+    """What the runner needs of a controller."""
+
+    def reset(self, x0: np.ndarray) -> None:  # noqa: D102
+        ...
+
+    def step(self, x: np.ndarray, t: float) -> np.ndarray:  # noqa: D102
+        ...
+
+
+@dataclass(frozen=True)
+class SimulationRecord:
+    """Everything recorded in a closed-loop run, one row per MuJoCo step.
+
+    Attributes:
+        t: Time at the start of each step [s].
+        q: Joint positions [rad].
+        v: Joint velocities [rad/s].
+        tau: Arm torques applied during each step [N m].
+        tip: Tip position [m].
+        pivot: Pendulum pivot position [m].
+        tip_target: Target tip position [m].
+        angle_deg: Angle of the vector pivot -> tip with world z [deg].
+        fell: Whether the run stopped on a fall or an instability.
+        reason: Why it stopped early ("" if it completed).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    tau: np.ndarray
+    tip: np.ndarray
+    pivot: np.ndarray
+    tip_target: np.ndarray
+    angle_deg: np.ndarray
+    fell: bool
+    reason: str
+
+
+def pendulum_angle_deg(pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
+    """Angle [deg] between the vector pivot -> tip and world z, row by row."""
+    d = np.atleast_2d(tip) - np.atleast_2d(pivot)
+    # atan2 keeps full precision near vertical, where arccos(cos) rounds tilts < 1e-8 to 0.
+    return np.degrees(np.arctan2(np.hypot(d[:, 0], d[:, 1]), d[:, 2]))
+
+
+def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
+             targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG
+             ) -> SimulationRecord:  # fmt: skip
+    """Run ``steps`` MuJoCo steps from rest at ``q0`` with the controller in the loop.
+
+    Args:
+        mj_model: The MuJoCo model (4 motors on the arm joints).
+        controller: Called once per step with the state MuJoCo reports.
+        q0: Initial joint positions.
+        targets: Tip target per step (for the record), at least ``steps`` rows.
+        steps: Number of simulation steps.
+        fall_angle_deg: Tilt that ends the run as a fall.
+
+    Returns:
+        The record, truncated at the step where the pendulum fell or the state became
+        non-finite (``fell`` is then true).
+    """
+    if steps < 1 or targets.shape[0] < steps:
+        raise ParameterError("steps", steps, f"in [1, {targets.shape[0]}]")
+    if not (math.isfinite(fall_angle_deg) and 0 < fall_angle_deg <= 180):
+        raise ParameterError("fall_angle_deg", fall_angle_deg, "in (0, 180]")
+    data = mujoco.MjData(mj_model)
+    data.qpos[:] = q0
+    data.qvel[:] = 0.0
+    mujoco.mj_forward(mj_model, data)
+    nq, nv, nu = mj_model.nq, mj_model.nv, mj_model.nu
+    tip_site = mj_model.site("pendulum_tip").id
+    pivot_site = mj_model.site("pendulum_base").id
+    t = np.arange(steps) * mj_model.opt.timestep
+    q, v = np.zeros((steps, nq)), np.zeros((steps, nv))
+    tau = np.zeros((steps, nu))
+    tip, pivot = np.zeros((steps, 3)), np.zeros((steps, 3))
+    x = np.zeros(nq + nv)
+    controller.reset(np.concatenate([data.qpos, data.qvel]))
+    fell, reason, n = False, "", steps
+    for k in range(steps):
+        x[:nq], x[nq:] = data.qpos, data.qvel
+        q[k], v[k] = data.qpos, data.qvel
+        tip[k], pivot[k] = data.site_xpos[tip_site], data.site_xpos[pivot_site]
+        angle = float(pendulum_angle_deg(pivot[k], tip[k])[0])
+        if not np.all(np.isfinite(x)):
+            fell, reason, n = True, f"simulation unstable at t = {t[k]:.3f} s", k
+            break
+        if angle > fall_angle_deg:
+            fell, reason, n = True, f"pendulum fell ({angle:.1f} deg) at t = {t[k]:.3f} s", k + 1
+            break
+        u = controller.step(x, float(t[k]))
+        if not np.all(np.isfinite(u)):
+            fell, reason, n = True, f"controller returned non-finite torques at t = {t[k]:.3f} s", k
+            break
+        tau[k] = u
+        data.ctrl[:] = u
+        mujoco.mj_step(mj_model, data)
+        if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
+            fell, reason, n = True, f"simulation unstable at t = {t[k]:.3f} s", k + 1
+            break
+    sl = slice(0, n)
+    return SimulationRecord(t[sl], q[sl], v[sl], tau[sl], tip[sl], pivot[sl],
+                            targets[:steps][sl].copy(), pendulum_angle_deg(pivot[sl], tip[sl])
+                            if n else np.zeros(0), fell, reason)  # fmt: skip
