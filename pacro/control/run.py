@@ -172,7 +172,7 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
         reference, profile = plan.tip, plan.rotation
     controller = MpcController(factory, reference, replace(mpc_settings, problem=problem),
                                angle_profile=profile)  # fmt: skip
-    steps = target.t.size
+    steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(mj_model, controller, q0, target.p, steps, config.fall_angle_deg)
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
