@@ -38,23 +38,34 @@ def main() -> None:
     ]
     for name, (task, controller) in TASKS.items():
         for preset in ("default", "report"):
-            config = RunConfig(preset=preset, controller=controller,
-                               mpc=MpcSettings(horizon=20, factor=4))
+            config = RunConfig(
+                preset=preset, controller=controller, mpc=MpcSettings(horizon=20, factor=4)
+            )
             result = run(task, config)
             m = result.metrics
             rep = REPORT[name]
-            rows.append({"task": name, "preset": preset, **result.summary(),
-                         "report_position_error_m": rep[0], "report_angle_error_deg": rep[1],
-                         "report_solver_time_s": rep[2]})
+            rows.append(
+                {
+                    "task": name,
+                    "preset": preset,
+                    **result.summary(),
+                    "report_position_error_m": rep[0],
+                    "report_angle_error_deg": rep[1],
+                    "report_solver_time_s": rep[2],
+                }
+            )
             lines.append(
                 f"| {name} | {preset} | {m.position_error_m:.3e} ({_fmt(rep[0])}) | "
                 f"{m.angle_error_deg:.3e} ({_fmt(rep[1])}) | {m.solver_time_s:.3f} "
                 f"({rep[2]:.3f}) | {m.real_time_factor:.2f} | {result.preplan_time_s:.2f} | "
-                f"{result.fell} |")
+                f"{result.fell} |"
+            )
             print(lines[-1], flush=True)
-    md = ("pacro vs the report (Tables III, IV): rotated configuration, f = 4, H = 20, pacro's "
-          "fast strategy. Setpoint errors over the last 0.6 s, path errors over the whole 6 s.\n\n"
-          + "\n".join(lines))
+    md = (
+        "pacro vs the report (Tables III, IV): rotated configuration, f = 4, H = 20, pacro's "
+        "fast strategy. Setpoint errors over the last 0.6 s, path errors over the whole 6 s.\n\n"
+        + "\n".join(lines)
+    )
     record("report_tasks", rows, md, "python benchmarks/report_tasks.py")
 
 

@@ -35,6 +35,12 @@ class MpcSettings:
             ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
             half the horizon for fast, none for baseline).
         tail_factor: Integration factor of the tail nodes (``None``: 2 x factor).
+        stop_threshold: Crocoddyl's stopping threshold ``th_stop`` (``None``: Crocoddyl's
+            default 5e-5 for baseline, 1e-3 for fast: a warm-started solve stops after the
+            iteration that brings it within this of a stationary point).
+        line_search: Step lengths the line search tries (``None``: Crocoddyl's ten halvings).
+            Near convergence a failed line search costs one rollout per step length, the main
+            source of slow solves; real-time iteration takes the full step only.
         angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
         angle_margin: PMPC: added to the bound [rad].
         problem: Problem formulation (``None``: the strategy's default).
@@ -49,6 +55,8 @@ class MpcSettings:
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
     tail_factor: int | None = None
+    stop_threshold: float | None = None
+    line_search: tuple[float, ...] | None = None
     angle_beta: float = 1.0
     angle_margin: float = 0.002  # [rad]
     problem: ProblemSettings | None = None
@@ -174,6 +182,15 @@ class MpcController:
         self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
         f = settings.factor
         self.solver = crocoddyl.SolverBoxFDDP(self.problem)
+        if settings.line_search is not None:
+            self.solver.alphas = list(settings.line_search)
+        th_stop = settings.stop_threshold
+        if th_stop is None and settings.strategy == "fast":
+            th_stop = 1e-3
+        if th_stop is not None:
+            self.solver.th_stop = th_stop
+        self._xs: list[np.ndarray] = []
+        self._us: list[np.ndarray] = []
         self.nu = factory.nu
         self.stats = SolveStats()
         self._step = 0
@@ -195,18 +212,19 @@ class MpcController:
         self._set_references(sim_step)
         self.problem.x0 = x
         if warm:  # shift the previous solution by one node
-            xs = self.solver.xs
-            us = self.solver.us
+            xs, us = self._xs, self._us
             xs = [x] + xs[2:] + [xs[-1]]
             us = us[1:] + [us[-1]]
         else:
             xs = [x] * (self.settings.horizon + 1)
             us = [self.factory.u_ref] * self.settings.horizon
         self.solver.solve(xs, us, iterations, False)
-        self._u0[:] = self.solver.us[0]
+        # Each access to solver.xs/us/K converts the whole trajectory: read them once.
+        self._xs, self._us = self.solver.xs, self.solver.us
+        self._u0[:] = self._us[0]
         if self.settings.use_feedback:
             self._gain[:] = self.solver.K[0]
-            x_next = self.solver.xs[1]
+            x_next = self._xs[1]
             f = self.settings.factor
             for j in range(f + 1):  # nominal states between this solve and the next
                 self._x_nominal[j] = x + (j / f) * (x_next - x)

@@ -31,7 +31,9 @@ class RunConfig:
         configuration: Named initial configuration (its mount selects the model).
         preset: Model preset (``"default"`` or ``"report"``).
         controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
-        mpc: Receding-horizon settings (horizon, factor, strategy, ...).
+        mpc: Receding-horizon settings (horizon, factor, strategy, ...). With the fast
+            strategy and no explicit ``max_iterations``, setpoints get one iteration per
+            control step (real-time iteration) and paths three.
         preplan: Offline plan settings (PMPC only). ``None``: the report's choice for the
             task (setpoints: velocity penalty 0.5, crop at step 1500; paths: neither).
         weights: Cost weights; ``None``: :meth:`CostWeights.setpoint` for plain MPC on a
@@ -154,6 +156,14 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
     mpc_settings = config.mpc
     if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
         mpc_settings = replace(mpc_settings, sim_dt=sim_dt)
+    if (
+        mpc_settings.strategy == "fast"
+        and mpc_settings.max_iterations is None
+        and isinstance(task, SetpointTask)
+    ):
+        # Real-time iteration: one warm-started iteration per control step suffices once the
+        # setpoint is preplanned or approached gently; moving paths keep the budget of 3.
+        mpc_settings = replace(mpc_settings, max_iterations=1)
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
     problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))

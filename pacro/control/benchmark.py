@@ -1,0 +1,136 @@
+"""Speed benchmark: pacro's solving strategy against the report's, task by task."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
+
+from .mpc import MpcSettings
+from .run import RunConfig, run
+from .tasks import CircleTask, SetpointTask, SpiralTask
+
+SPEED_KEYS = (
+    "task", "strategy", "horizon", "factor", "solve_time_median_s", "solve_time_p95_s",
+    "solve_time_max_s", "iterations_mean", "deadline_misses", "solver_time_s",
+    "real_time_factor", "position_error_m", "angle_error_deg", "fell",
+)  # fmt: skip
+
+TASKS = {
+    "pmpc-setpoint": (SetpointTask("x", 0.1, -1), "pmpc"),
+    "mpc-setpoint": (SetpointTask("x", 0.1, -1), "mpc"),
+    "pmpc-circle": (CircleTask(), "pmpc"),
+    "pmpc-spiral": (SpiralTask(), "pmpc"),
+}
+
+
+@dataclass(frozen=True)
+class SpeedCase:
+    """One benchmark run.
+
+    Attributes:
+        task: Key of :data:`TASKS`.
+        strategy: ``"fast"`` or ``"baseline"``.
+        horizon: MPC nodes H.
+        factor: Integration factor f.
+    """
+
+    task: str
+    strategy: str
+    horizon: int
+    factor: int
+
+
+def run_case(case: SpeedCase) -> dict:
+    """Run one case and return its row (every key of :data:`SPEED_KEYS` and a few more)."""
+    task, controller = TASKS[case.task]
+    config = RunConfig(controller=controller,
+                       mpc=MpcSettings(horizon=case.horizon, factor=case.factor,
+                                       strategy=case.strategy))  # fmt: skip
+    result = run(task, config)
+    summary = result.summary()
+    row = {"task": case.task, "strategy": case.strategy, "horizon": case.horizon,
+           "factor": case.factor}  # fmt: skip
+    row.update({k: summary[k] for k in SPEED_KEYS if k not in row})
+    row["deadline_s"] = summary["deadline_s"]
+    row["solves"] = summary["solves"]
+    row["preplan_time_s"] = summary["preplan_time_s"]
+    row["reason"] = summary["reason"]
+    return row
+
+
+def _pinned(case: SpeedCase) -> dict:
+    # One core per run: timing figures are single-core figures.
+    cores = sorted(os.sched_getaffinity(0))
+    os.sched_setaffinity(0, {cores[os.getpid() % len(cores)]})
+    return run_case(case)
+
+
+def speed_cases(
+    horizons: Iterable[int] = (5, 10, 20),
+    factors: Iterable[int] = (1, 2, 4),
+    tasks: Iterable[str] = ("pmpc-setpoint", "mpc-setpoint"),
+    strategies: Iterable[str] = ("fast", "baseline"),
+    extra: Iterable[str] = ("pmpc-circle", "pmpc-spiral"),
+) -> list[SpeedCase]:
+    """The benchmark grid: tasks x H x f x strategies, plus ``extra`` tasks at H=20, f=4 fast."""
+    cases = [SpeedCase(t, s, h, f) for t in tasks for h in horizons for f in factors
+             for s in strategies]  # fmt: skip
+    cases += [SpeedCase(t, "fast", 20, 4) for t in extra]
+    return cases
+
+
+def run_speed_benchmark(
+    cases: list[SpeedCase], workers: int = 1, progress: Callable[[dict], None] | None = None
+) -> list[dict]:
+    """Run every case (``workers`` processes, each pinned to one core) and add speed-ups.
+
+    Each row gains ``speedup_vs_baseline``: the baseline's total solver time over this row's,
+    for the same task, H and f (``None`` where there is no baseline row).
+    """
+    rows: list[dict] = []
+    if workers <= 1:
+        for case in cases:
+            rows.append(run_case(case))
+            if progress:
+                progress(rows[-1])
+    else:
+        with ProcessPoolExecutor(max_workers=workers) as pool:
+            for row in pool.map(_pinned, cases):
+                rows.append(row)
+                if progress:
+                    progress(row)
+    base = {(r["task"], r["horizon"], r["factor"]): r for r in rows if r["strategy"] == "baseline"}
+    for r in rows:
+        b = base.get((r["task"], r["horizon"], r["factor"]))
+        ok = b is not None and r["solver_time_s"] and not r["fell"] and not b["fell"]
+        r["speedup_vs_baseline"] = b["solver_time_s"] / r["solver_time_s"] if ok else None
+        r["error_ratio_vs_baseline"] = (r["position_error_m"] / b["position_error_m"]
+                                        if ok and b["position_error_m"] else None)  # fmt: skip
+    return rows
+
+
+def speed_markdown(rows: list[dict]) -> str:
+    """The rows as a Markdown table."""
+    head = (
+        "| task | strategy | H | f | solve median / p95 / max [ms] | iterations | deadline "
+        "misses | solver time [s] | RTF | speed-up | position error [m] | angle error [deg] "
+        "| fell |"
+    )
+    lines = [head, "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+
+        def ms(key: str) -> str:
+            v = r[key]
+            return "-" if v is None else f"{1e3 * v:.2f}"
+
+        speed = "-" if r["speedup_vs_baseline"] is None else f"{r['speedup_vs_baseline']:.1f}x"
+        lines.append(
+            f"| {r['task']} | {r['strategy']} | {r['horizon']} | {r['factor']} | "
+            f"{ms('solve_time_median_s')} / {ms('solve_time_p95_s')} / {ms('solve_time_max_s')} "
+            f"| {r['iterations_mean']:.2f} | {r['deadline_misses']}/{r['solves']} | "
+            f"{r['solver_time_s']:.3f} | {r['real_time_factor']:.2f} | {speed} | "
+            f"{r['position_error_m']:.3e} | {r['angle_error_deg']:.3e} | {r['fell']} |"
+        )
+    return "\n".join(lines)
