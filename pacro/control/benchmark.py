@@ -128,7 +128,8 @@ def speed_markdown(rows: list[dict]) -> str:
         speed = "-" if r["speedup_vs_baseline"] is None else f"{r['speedup_vs_baseline']:.1f}x"
         lines.append(
             f"| {r['task']} | {r['strategy']} | {r['horizon']} | {r['factor']} | "
-            f"{ms('solve_time_median_s')} / {ms('solve_time_p95_s')} / {ms('solve_time_max_s')} "
+            f"{ms(r, 'solve_time_median_s')} / {ms(r, 'solve_time_p95_s')} / "
+            f"{ms(r, 'solve_time_max_s')} "
             f"| {r['iterations_mean']:.2f} | {r['deadline_misses']}/{r['solves']} | "
             f"{r['solver_time_s']:.3f} | {r['real_time_factor']:.2f} | {speed} | "
             f"{r['position_error_m']:.3e} | {r['angle_error_deg']:.3e} | {r['fell']} |"
