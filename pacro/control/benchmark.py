@@ -119,12 +119,12 @@ def speed_markdown(rows: list[dict]) -> str:
         "| fell |"
     )
     lines = [head, "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+
+    def ms(r: dict, key: str) -> str:
+        v = r[key]
+        return "-" if v is None else f"{1e3 * v:.2f}"
+
     for r in rows:
-
-        def ms(key: str) -> str:
-            v = r[key]
-            return "-" if v is None else f"{1e3 * v:.2f}"
-
         speed = "-" if r["speedup_vs_baseline"] is None else f"{r['speedup_vs_baseline']:.1f}x"
         lines.append(
             f"| {r['task']} | {r['strategy']} | {r['horizon']} | {r['factor']} | "
