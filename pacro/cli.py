@@ -497,8 +497,17 @@ def benchmark() -> None:
     show_default=True,
     help="Directory for speed.json and speed.md.",
 )
+@click.option(
+    "--duration",
+    type=click.FloatRange(min=0, min_open=True),
+    default=6.0,
+    show_default=True,
+    help="Simulated time of each run [s].",
+)
 @_handle_errors
-def benchmark_speed(horizons: str, factors: str, workers: int, extra: bool, out_dir: Path) -> None:
+def benchmark_speed(
+    horizons: str, factors: str, workers: int, extra: bool, duration: float, out_dir: Path
+) -> None:
     """Fast strategy vs the report's baseline: per-solve times, deadline misses, speed-ups."""
     import json
     import shlex
@@ -510,6 +519,7 @@ def benchmark_speed(horizons: str, factors: str, workers: int, extra: bool, out_
         _int_list(horizons, "--horizons"),
         _int_list(factors, "--factors"),
         extra=("pmpc-circle", "pmpc-spiral") if extra else (),
+        duration=duration,
     )
 
     def progress(row: dict) -> None:
@@ -522,7 +532,11 @@ def benchmark_speed(horizons: str, factors: str, workers: int, extra: bool, out_
         )
 
     rows = run_speed_benchmark(cases, workers, progress)
-    command = "pacro " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    command = (
+        f"pacro benchmark speed --horizons {shlex.quote(horizons)} --factors "
+        f"{shlex.quote(factors)} --workers {workers} {'--extra' if extra else '--no-extra'} "
+        f"--duration {duration:g} --out {shlex.quote(str(out_dir))}"
+    )
     table = speed_markdown(rows)
     write_atomic(out_dir / "speed.json", json.dumps(rows, indent=2, default=float) + "\n")
     write_atomic(out_dir / "speed.md", f"<!-- produced by `{command}` -->\n\n{table}\n")

@@ -416,3 +416,58 @@ def test_cli_trajectory_file_error_names_row(tmp_path):
     assert result.exit_code == 2
     assert result.output.strip() == f"error: {path}, row 3: time is not strictly increasing"
     assert not (tmp_path / "o").exists()
+
+
+def test_speed_benchmark_rows_and_speedup(tmp_path):
+    from pacro.control.benchmark import SPEED_KEYS, run_speed_benchmark, speed_cases
+
+    cases = speed_cases([5], [4], tasks=["mpc-setpoint"], extra=(), duration=0.3)
+    assert [(c.strategy, c.horizon, c.factor) for c in cases] == [
+        ("fast", 5, 4),
+        ("baseline", 5, 4),
+    ]
+    rows = run_speed_benchmark(cases)
+    for row in rows:
+        assert set(SPEED_KEYS) <= set(row)
+    fast, base = rows
+    assert fast["speedup_vs_baseline"] == pytest.approx(
+        base["solver_time_s"] / fast["solver_time_s"]
+    )
+    assert base["speedup_vs_baseline"] == pytest.approx(1.0)
+    assert base["iterations_mean"] > fast["iterations_mean"] == 1.0
+
+
+def test_cli_benchmark_speed_writes_results(tmp_path):
+    result = CliRunner().invoke(
+        main,
+        [
+            "benchmark",
+            "speed",
+            "--horizons",
+            "5",
+            "--factors",
+            "4",
+            "--no-extra",
+            "--duration",
+            "0.2",
+            "--out",
+            str(tmp_path),
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    rows = json.loads((tmp_path / "speed.json").read_text())
+    assert len(rows) == 4 and {r["task"] for r in rows} == {"pmpc-setpoint", "mpc-setpoint"}
+    assert (tmp_path / "speed.md").read_text().startswith("<!-- produced by `pacro benchmark")
+
+
+def test_mpc_settings_validation():
+    from pacro.exceptions import UnknownNameError
+
+    with pytest.raises(UnknownNameError, match="fast, baseline"):
+        MpcSettings(strategy="turbo")
+    with pytest.raises(ParameterError, match="horizon"):
+        MpcSettings(horizon=0)
+    assert MpcSettings(strategy="baseline").iterations == 100
+    assert MpcSettings(strategy="baseline").problem_settings.actuation == "full"
+    assert MpcSettings().node_factors == [4] * 10 + [8] * 10
+    assert MpcSettings(strategy="baseline").node_factors == [4] * 20

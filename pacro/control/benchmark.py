@@ -34,18 +34,20 @@ class SpeedCase:
         strategy: ``"fast"`` or ``"baseline"``.
         horizon: MPC nodes H.
         factor: Integration factor f.
+        duration: Simulated time [s].
     """
 
     task: str
     strategy: str
     horizon: int
     factor: int
+    duration: float = 6.0  # [s]
 
 
 def run_case(case: SpeedCase) -> dict:
     """Run one case and return its row (every key of :data:`SPEED_KEYS` and a few more)."""
     task, controller = TASKS[case.task]
-    config = RunConfig(controller=controller,
+    config = RunConfig(controller=controller, duration=case.duration,
                        mpc=MpcSettings(horizon=case.horizon, factor=case.factor,
                                        strategy=case.strategy))  # fmt: skip
     result = run(task, config)
@@ -73,11 +75,12 @@ def speed_cases(
     tasks: Iterable[str] = ("pmpc-setpoint", "mpc-setpoint"),
     strategies: Iterable[str] = ("fast", "baseline"),
     extra: Iterable[str] = ("pmpc-circle", "pmpc-spiral"),
+    duration: float = 6.0,
 ) -> list[SpeedCase]:
     """The benchmark grid: tasks x H x f x strategies, plus ``extra`` tasks at H=20, f=4 fast."""
-    cases = [SpeedCase(t, s, h, f) for t in tasks for h in horizons for f in factors
+    cases = [SpeedCase(t, s, h, f, duration) for t in tasks for h in horizons for f in factors
              for s in strategies]  # fmt: skip
-    cases += [SpeedCase(t, "fast", 20, 4) for t in extra]
+    cases += [SpeedCase(t, "fast", 20, 4, duration) for t in extra]
     return cases
 
 
