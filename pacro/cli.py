@@ -334,6 +334,10 @@ def _execute(
         click.get_current_context().exit(EXIT_FAILED)
 
 
+_RAMP = click.option("--ramp", "ramp_time", type=click.FloatRange(min=0), default=0.0,
+                     show_default=True, help="Smooth ramp-in time [s].")  # fmt: skip
+
+
 @main.command("run-setpoint")
 @click.option("--direction", type=click.Choice(["x", "y", "z"]), default="x", show_default=True)
 @click.option(
@@ -366,14 +370,7 @@ def run_setpoint(direction: str, distance: float, orientation: str, **opts: Any)
     help="Revolutions in the run; the sign sets the direction.",
 )
 @click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
-@click.option(
-    "--ramp",
-    "ramp_time",
-    type=click.FloatRange(min=0),
-    default=0.0,
-    show_default=True,
-    help="Smooth ramp-in time [s].",
-)
+@_RAMP
 @run_options
 @_handle_errors
 def run_circle(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:
@@ -396,14 +393,7 @@ def run_circle(radius: float, omega: int, plane: str, ramp_time: float, **opts: 
     help="Revolutions in the run; the sign sets the direction.",
 )
 @click.option("--plane", type=click.Choice(["xy", "xz", "yz"]), default="xy", show_default=True)
-@click.option(
-    "--ramp",
-    "ramp_time",
-    type=click.FloatRange(min=0),
-    default=0.0,
-    show_default=True,
-    help="Smooth ramp-in time [s].",
-)
+@_RAMP
 @run_options
 @_handle_errors
 def run_spiral(
@@ -419,14 +409,7 @@ def run_spiral(
 @click.option("--radius", type=float, default=0.1, show_default=True, help="Half width [m].")
 @click.option("--omega", type=int, default=2, show_default=True, help="Loops in the run.")
 @click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
-@click.option(
-    "--ramp",
-    "ramp_time",
-    type=click.FloatRange(min=0),
-    default=0.0,
-    show_default=True,
-    help="Smooth ramp-in time [s].",
-)
+@_RAMP
 @run_options
 @_handle_errors
 def run_figure_eight(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:

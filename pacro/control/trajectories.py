@@ -86,6 +86,13 @@ def _ramp(t: np.ndarray, ramp_time: float) -> np.ndarray:
     return s * s * (3.0 - 2.0 * s)
 
 
+def _check_shape(radius: float, omega: int) -> None:
+    if not (math.isfinite(radius) and radius > 0):
+        raise ParameterError("radius", radius, "a finite number > 0 [m]")
+    if not isinstance(omega, int) or omega == 0:
+        raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
+
+
 def _plane_axes(plane: str) -> tuple[int, int, int]:
     """Indices of the (first, second, normal) axes of a plane name."""
     if plane not in PLANES:
@@ -130,10 +137,7 @@ def circle(
     The offset is ``r (sin(omega theta), 1 - cos(omega theta))`` in the plane's two axes, with
     ``theta = 2 pi t / duration``; the sign of ``omega`` sets the direction.
     """
-    if not (math.isfinite(radius) and radius > 0):
-        raise ParameterError("radius", radius, "a finite number > 0 [m]")
-    if not isinstance(omega, int) or omega == 0:
-        raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
+    _check_shape(radius, omega)
     t = _grid(duration, dt)
     a, b, _ = _plane_axes(plane)
     phase = omega * 2.0 * np.pi * t / duration
@@ -188,10 +192,7 @@ def figure_eight(
     ramp_time: float = 0.0,
 ) -> Trajectory:
     """A lemniscate of Gerono through ``p0``: (r sin(w theta), r/2 sin(2 w theta))."""
-    if not (math.isfinite(radius) and radius > 0):
-        raise ParameterError("radius", radius, "a finite number > 0 [m]")
-    if not isinstance(omega, int) or omega == 0:
-        raise ParameterError("omega", omega, "a non-zero integer")
+    _check_shape(radius, omega)
     t = _grid(duration, dt)
     a, b, _ = _plane_axes(plane)
     phase = omega * 2.0 * np.pi * t / duration
