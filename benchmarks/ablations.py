@@ -1,7 +1,8 @@
 """Measure the design choices of pacro's control layer on the headline task.
 
 Run: taskset -c 0 python benchmarks/ablations.py
-(a) actuation: 4-input selection vs full actuation with zero hinge bounds (fast strategy);
+(a) actuation: hinge inputs penalised (native, the default) vs a 4-input selection (Python) vs full
+    actuation with zero hinge bounds (the report's), all with the fast strategy;
 (b) preplanning grid: 3000 nodes of 2 ms (the report's) vs 750 nodes of 8 ms;
 (c) joint-limit barrier on the MPC hot path: relaxed log barrier (Python) vs native quadratic.
 """
@@ -40,7 +41,7 @@ def _row(label: str, result) -> dict:
 def main() -> None:
     rows = []
     for controller, weights in (("pmpc", CostWeights.tracking()), ("mpc", CostWeights.setpoint())):
-        for actuation in ("selection", "full"):
+        for actuation in ("penalized", "selection", "full"):
             mpc = MpcSettings(problem=ProblemSettings(actuation=actuation, weights=weights))
             result = run(TASK, RunConfig(controller=controller, mpc=mpc))
             rows.append(_row(f"(a) {controller}, actuation={actuation}", result))

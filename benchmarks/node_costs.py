@@ -32,7 +32,7 @@ def main() -> None:
     model = load_pinocchio(params)
     x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
     rows = []
-    for actuation in ("selection", "full"):
+    for actuation in ("penalized", "selection", "full"):
         for barrier in ("quadratic", "log"):
             settings = ProblemSettings(
                 actuation=actuation, joint_barrier=barrier, weights=CostWeights.tracking()

@@ -469,5 +469,7 @@ def test_mpc_settings_validation():
         MpcSettings(horizon=0)
     assert MpcSettings(strategy="baseline").iterations == 100
     assert MpcSettings(strategy="baseline").problem_settings.actuation == "full"
-    assert MpcSettings().node_factors == [4] * 10 + [8] * 10
-    assert MpcSettings(strategy="baseline").node_factors == [4] * 20
+    assert MpcSettings().node_factors == [4] * 20
+    assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
+    assert MpcSettings().iterations == 1
+    assert MpcSettings().problem_settings.actuation == "penalized"

@@ -5,9 +5,11 @@ from __future__ import annotations
 import crocoddyl
 import numpy as np
 
-ACTUATIONS: tuple[str, ...] = ("selection", "full")
-"""``selection``: 4 inputs mapped onto the arm joints (pacro's default); ``full``: one input per
-joint with zero torque bounds on the pendulum hinges (the report's way, needs BoxFDDP)."""
+ACTUATIONS: tuple[str, ...] = ("selection", "full", "penalized")
+"""``selection``: 4 inputs mapped onto the arm joints (a Python model); ``full``: one input per
+joint with zero torque bounds on the pendulum hinges (the report's way, needs BoxFDDP);
+``penalized``: one input per joint, the hinge inputs held at zero by a stiff quadratic penalty
+instead of degenerate bounds (all native; the hinge inputs are never applied)."""
 
 
 class ActuationModelSelection(crocoddyl.ActuationModelAbstract):
@@ -44,6 +46,6 @@ def make_actuation(kind: str, state: crocoddyl.StateMultibody, n_actuated: int):
 
     if kind == "selection":
         return ActuationModelSelection(state, n_actuated)
-    if kind == "full":
+    if kind in ("full", "penalized"):
         return crocoddyl.ActuationModelFull(state)
     raise UnknownNameError("actuation", kind, ACTUATIONS)

@@ -26,14 +26,15 @@ class MpcSettings:
         horizon: Number of nodes H.
         factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
         strategy: ``"fast"`` or ``"baseline"`` (see :data:`STRATEGIES`).
-        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, 3 for fast).
+        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, 1 for fast:
+            real-time iteration).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
         sim_dt: Simulation (MuJoCo) timestep [s].
         tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each instead of
             ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
-            half the horizon for fast, none for baseline).
+            none). PMPC gets its look-ahead from the plan instead (``terminal_plan``).
         tail_factor: Integration factor of the tail nodes (``None``: 2 x factor).
         stop_threshold: Crocoddyl's stopping threshold ``th_stop`` (``None``: Crocoddyl's
             default 5e-5 for baseline, 1e-3 for fast: a warm-started solve stops after the
@@ -93,9 +94,7 @@ class MpcSettings:
     @property
     def node_factors(self) -> list[int]:
         """Duration of each node in simulation steps."""
-        n_tail = self.tail_nodes
-        if n_tail is None:
-            n_tail = self.horizon // 2 if self.strategy == "fast" else 0
+        n_tail = self.tail_nodes or 0
         tail = self.tail_factor or 2 * self.factor
         return [self.factor] * (self.horizon - n_tail) + [tail] * n_tail
 
@@ -109,7 +108,7 @@ class MpcSettings:
         """Iteration budget per online solve."""
         if self.max_iterations is not None:
             return self.max_iterations
-        return 100 if self.strategy == "baseline" else 3
+        return 100 if self.strategy == "baseline" else 1
 
     @property
     def use_feedback(self) -> bool:
@@ -123,7 +122,7 @@ class MpcSettings:
             return self.problem
         if self.strategy == "baseline":
             return ProblemSettings(actuation="full")
-        return ProblemSettings()
+        return ProblemSettings(actuation="penalized")
 
 
 @dataclass
@@ -154,10 +153,13 @@ class MpcController:
         settings: Horizon, factor, strategy.
         angle_profile: PMPC: per-simulation-step absolute rotation vector of the preplanned
             pendulum (N x 3); ``None`` for plain MPC.
+        state_plan: PMPC: per-simulation-step preplanned state (N x nx), the reference of the
+            terminal ``terminal_plan`` cost.
     """
 
     def __init__(self, factory: ProblemFactory, reference: Trajectory, settings: MpcSettings,
-                 angle_profile: np.ndarray | None = None) -> None:  # fmt: skip
+                 angle_profile: np.ndarray | None = None,
+                 state_plan: np.ndarray | None = None) -> None:  # fmt: skip
         if abs(reference.dt - settings.sim_dt) > 1e-12:
             raise ParameterError("reference.dt", reference.dt, f"= sim_dt ({settings.sim_dt})")
         self.factory = factory
@@ -178,6 +180,11 @@ class MpcController:
                 settings.angle_beta * np.vstack([profile, pad])[:n_total] + settings.angle_margin
             )
             self._angle_bounds = [crocoddyl.ActivationBounds(-b, b) for b in bound]
+        self._state_plan = None
+        if state_plan is not None:
+            plan = np.asarray(state_plan, dtype=float)
+            pad = np.repeat(plan[-1:], max(0, n_total - plan.shape[0]), axis=0)
+            self._state_plan = np.vstack([plan, pad])[:n_total]
         dts = [k * settings.sim_dt for k in factors]
         self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
         f = settings.factor
@@ -207,6 +214,11 @@ class MpcController:
         if self.pmpc:
             for k, activation in enumerate(self.handles.angle):
                 activation.bounds = self._angle_bounds[sim_step + offsets[k]]
+        self._set_terminal(sim_step)
+
+    def _set_terminal(self, sim_step: int) -> None:
+        if self.handles.plan is not None and self._state_plan is not None:
+            self.handles.plan.reference = self._state_plan[sim_step + self._offsets[-1]]
 
     def _solve(self, x: np.ndarray, sim_step: int, iterations: int, warm: bool) -> None:
         self._set_references(sim_step)

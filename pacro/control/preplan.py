@@ -52,6 +52,7 @@ class Preplan:
         tip: Planned tip trajectory (cropped and held as configured).
         rotation: Planned pendulum rotation vector (vs upright) per simulation step [rad].
         angle_deg: Planned tilt of the pendulum per simulation step [deg].
+        states: Planned states per simulation step (linear interpolation of ``xs``).
         xs: Planned states at the plan's nodes.
         us: Planned controls at the plan's nodes.
         solve_time: Wall time of the FDDP solve [s].
@@ -62,6 +63,7 @@ class Preplan:
     tip: Trajectory
     rotation: np.ndarray
     angle_deg: np.ndarray
+    states: np.ndarray
     xs: np.ndarray
     us: np.ndarray
     solve_time: float
@@ -110,4 +112,6 @@ def preplan(factory: ProblemFactory, task: Trajectory, settings: PreplanSettings
     # Tilt: angle of the pendulum axis R_up exp3(r) e_z with world z; R_up e_z = e_z, so its
     # z component is exp3(r)[2, 2].
     tilt = np.degrees(np.arccos(np.clip([pin.exp3(r)[2, 2] for r in rot_grid], -1.0, 1.0)))
-    return Preplan(tip, rot_grid, tilt, xs, us, elapsed, int(solver.iter), bool(converged))
+    states = np.column_stack([np.interp(task.t, node_t, xs[:, i]) for i in range(xs.shape[1])])
+    return Preplan(tip, rot_grid, tilt, states, xs, us, elapsed, int(solver.iter),
+                   bool(converged))  # fmt: skip

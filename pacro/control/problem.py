@@ -36,6 +36,8 @@ class CostWeights:
         terminal_tip: Terminal tip weight [1/m^2].
         terminal_upright: Terminal tilt weight [1/rad^2].
         terminal_velocity: Terminal weight on all joint velocities [s^2/rad^2].
+        terminal_plan: PMPC: terminal weight on the distance to the preplanned state at the end
+            of the horizon (information beyond the horizon; 0: off) [-].
     """
 
     tip: float = 5e3
@@ -50,6 +52,7 @@ class CostWeights:
     terminal_tip: float = 5e3
     terminal_upright: float = 1e4
     terminal_velocity: float = 10.0
+    terminal_plan: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
@@ -66,7 +69,8 @@ class CostWeights:
         """Smooth references (PMPC's preplanned path, circles, spirals): track tightly.
 
         A high tip weight and light velocity penalties avoid the lag that velocity costs cause
-        on a moving target; the clipped barrier keeps the tilt within the preplanned profile.
+        on a moving target; the clipped barrier keeps the tilt within the preplanned profile and
+        the terminal pull towards the preplanned state brings in what lies beyond the horizon.
         """
         return cls(
             tip=5e4,
@@ -75,6 +79,7 @@ class CostWeights:
             pendulum_velocity=0.1,
             terminal_velocity=1.0,
             angle_barrier=1e4,
+            terminal_plan=100.0,
         )
 
 
@@ -83,7 +88,9 @@ class ProblemSettings:
     """How the problem is formulated.
 
     Attributes:
-        actuation: ``"selection"`` (4 inputs) or ``"full"`` (6 inputs, hinge bounds 0).
+        actuation: ``"selection"`` (4 inputs), ``"full"`` (6 inputs, hinge bounds 0) or
+            ``"penalized"`` (6 inputs, hinge inputs penalised by ``hinge_penalty``).
+        hinge_penalty: Weight on the hinge inputs of ``"penalized"`` [1/(N m)^2].
         joint_barrier: Joint-limit barrier: ``"log"`` (relaxed log barrier), ``"quadratic"``
             (Crocoddyl's clipped quadratic) or ``"none"``.
         barrier_beta: Sharpness of the log barrier [-].
@@ -92,7 +99,8 @@ class ProblemSettings:
         weights: Cost weights.
     """
 
-    actuation: str = "selection"
+    actuation: str = "penalized"
+    hinge_penalty: float = 1e8
     joint_barrier: str = "quadratic"
     barrier_beta: float = 10.0
     barrier_delta: float = 0.05  # [rad]
@@ -127,10 +135,13 @@ class NodeHandles:
     Attributes:
         tip: Tip-translation residual of each node (running nodes, then the terminal one).
         angle: Clipped angle-barrier activation of each running node (PMPC only), else empty.
+        plan: Terminal state residual towards the preplanned state (PMPC with a
+            ``terminal_plan`` weight), else ``None``.
     """
 
     tip: list = field(default_factory=list)
     angle: list = field(default_factory=list)
+    plan: object = None
 
 
 class ProblemFactory:
@@ -158,8 +169,10 @@ class ProblemFactory:
         self.r_upright = upright_rotation(data.oMf[self.tip_id].rotation)
         gravity = pin.computeGeneralizedGravity(model, data, q0)
         self.u_ref = gravity[: self.nu].copy()
+        self.u_ref[N_ARM:] = 0.0  # hinge inputs (full/penalized actuation) are never applied
         limits = np.asarray(torque_limits, dtype=float)
-        self.u_lb = np.concatenate([-limits, np.zeros(self.nu - N_ARM)])
+        hinge_bound = 1.0 if settings.actuation == "penalized" else 0.0  # [N m], never reached
+        self.u_lb = np.concatenate([-limits, np.full(self.nu - N_ARM, -hinge_bound)])
         self.u_ub = -self.u_lb
 
     # -- cost terms -------------------------------------------------------------------------
@@ -210,6 +223,10 @@ class ProblemFactory:
             xw[nv + N_ARM :] = w.pendulum_velocity
         else:
             xw[nv:] = w.terminal_velocity
+        plan = None
+        if terminal and with_angle_barrier and w.terminal_plan > 0:
+            plan = crocoddyl.ResidualModelState(state, self.x0, nu)
+            costs.addCost("plan", crocoddyl.CostModelResidual(state, plan), w.terminal_plan)
         posture = crocoddyl.ResidualModelState(state, self.x0, nu)
         costs.addCost(
             "state",
@@ -219,7 +236,16 @@ class ProblemFactory:
         angle = None
         if not terminal:
             control = crocoddyl.ResidualModelControl(state, self.u_ref)
-            costs.addCost("control", crocoddyl.CostModelResidual(state, control), w.control)
+            uw = np.ones(nu)
+            if self.settings.actuation == "penalized":
+                uw[N_ARM:] = self.settings.hinge_penalty / max(w.control, 1e-12)
+            costs.addCost(
+                "control",
+                crocoddyl.CostModelResidual(
+                    state, crocoddyl.ActivationModelWeightedQuad(uw), control
+                ),
+                w.control,
+            )
             if self.settings.joint_barrier != "none" and w.joint_limits > 0:
                 costs.addCost("joint_limits", self._joint_limit_cost(), w.joint_limits)
             if with_angle_barrier:
@@ -231,7 +257,7 @@ class ProblemFactory:
                     crocoddyl.CostModelResidual(state, angle, self._rotation_residual()),
                     w.angle_barrier,
                 )
-        return costs, tip, angle  # fmt: skip
+        return costs, tip, angle if angle is not None else plan  # fmt: skip
 
     def _node(self, dt: float, terminal: bool, with_angle_barrier: bool, velocity_penalty: float):
         costs, tip, angle = self._costs(terminal, with_angle_barrier, velocity_penalty)
@@ -268,7 +294,7 @@ class ProblemFactory:
             handles.tip.append(tip)
             if angle is not None:
                 handles.angle.append(angle)
-        terminal, tip, _ = self._node(dts[-1], True, False, 0.0)
+        terminal, tip, handles.plan = self._node(dts[-1], True, with_angle_barrier, 0.0)
         handles.tip.append(tip)
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
         return problem, handles

@@ -31,13 +31,14 @@ class RunConfig:
         configuration: Named initial configuration (its mount selects the model).
         preset: Model preset (``"default"`` or ``"report"``).
         controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
-        mpc: Receding-horizon settings (horizon, factor, strategy, ...). With the fast
-            strategy and no explicit ``max_iterations``, setpoints get one iteration per
-            control step (real-time iteration) and paths three.
+        mpc: Receding-horizon settings (horizon, factor, strategy, ...). Plain MPC on a path
+            with the fast strategy and no explicit iterations or tail gets a stretched horizon
+            and three iterations per step (it has no plan to look ahead with).
         preplan: Offline plan settings (PMPC only). ``None``: the report's choice for the
             task (setpoints: velocity penalty 0.5, crop at step 1500; paths: neither).
-        weights: Cost weights; ``None``: :meth:`CostWeights.setpoint` for plain MPC on a
-            setpoint, :meth:`CostWeights.tracking` otherwise.
+        weights: Cost weights; ``None``: those of ``mpc.problem`` if it is given, else
+            :meth:`CostWeights.setpoint` for plain MPC on a setpoint and
+            :meth:`CostWeights.tracking` otherwise.
         preplan_weights: Cost weights of the offline plan; ``None``:
             :meth:`CostWeights.setpoint` for setpoints (a gentle plan that the velocity
             penalty smooths further), :meth:`CostWeights.tracking` for paths.
@@ -116,6 +117,8 @@ class RunResult:
 def _weights(task: Task, config: RunConfig) -> CostWeights:
     if config.weights is not None:
         return config.weights
+    if config.mpc.problem is not None:  # an explicit formulation brings its own weights
+        return config.mpc.problem.weights
     if config.controller == "mpc" and isinstance(task, SetpointTask):
         return CostWeights.setpoint()
     return CostWeights.tracking()
@@ -157,19 +160,22 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
     if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
         mpc_settings = replace(mpc_settings, sim_dt=sim_dt)
     if (
-        mpc_settings.strategy == "fast"
+        config.controller == "mpc"
+        and not isinstance(task, SetpointTask)
+        and mpc_settings.strategy == "fast"
         and mpc_settings.max_iterations is None
-        and isinstance(task, SetpointTask)
+        and mpc_settings.tail_nodes is None
     ):
-        # Real-time iteration: one warm-started iteration per control step suffices once the
-        # setpoint is preplanned or approached gently; moving paths keep the budget of 3.
-        mpc_settings = replace(mpc_settings, max_iterations=1)
+        # Plain MPC on a moving path has no plan to look beyond its horizon: stretch the
+        # horizon (last half of the nodes twice as long) and allow three iterations per step.
+        mpc_settings = replace(mpc_settings, max_iterations=3,
+                               tail_nodes=mpc_settings.horizon // 2)  # fmt: skip
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
     problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))
     factory = ProblemFactory(pin_model, x0, np.array(params.torque_limits), problem)
     target = task.build(factory.tip_position(x0), config.duration, sim_dt)
-    plan, reference, profile = None, target, None
+    plan, reference, profile, states = None, target, None, None
     if config.controller == "pmpc":
         plan_factory = ProblemFactory(
             pin_model,
@@ -179,9 +185,9 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
         )
         plan = preplan(plan_factory, target, _preplan_settings(task, config))
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
-        reference, profile = plan.tip, plan.rotation
+        reference, profile, states = plan.tip, plan.rotation, plan.states
     controller = MpcController(factory, reference, replace(mpc_settings, problem=problem),
-                               angle_profile=profile)  # fmt: skip
+                               angle_profile=profile, state_plan=states)  # fmt: skip
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(mj_model, controller, q0, target.p, steps, config.fall_angle_deg)
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
