@@ -97,6 +97,9 @@ class ProblemSettings:
         barrier_delta: Relaxation slack of the log barrier [rad].
         limit_margin: The quadratic barrier starts this far inside the limits [rad].
         weights: Cost weights.
+        threads: Threads Crocoddyl may use to evaluate the nodes. pacro's figures are
+            single-core; an all-native problem otherwise takes every core (OpenMP), which also
+            collapses when the process is later pinned to fewer cores.
     """
 
     actuation: str = "penalized"
@@ -106,8 +109,11 @@ class ProblemSettings:
     barrier_delta: float = 0.05  # [rad]
     limit_margin: float = 0.05  # [rad]
     weights: CostWeights = field(default_factory=CostWeights)
+    threads: int = 1
 
     def __post_init__(self) -> None:
+        if not (isinstance(self.threads, int) and self.threads >= 1):
+            raise ParameterError("threads", self.threads, "an integer >= 1")
         if self.actuation not in ACTUATIONS:
             raise UnknownNameError("actuation", self.actuation, ACTUATIONS)
         if self.joint_barrier not in JOINT_BARRIERS:
@@ -297,6 +303,8 @@ class ProblemFactory:
         terminal, tip, handles.plan = self._node(dts[-1], True, with_angle_barrier, 0.0)
         handles.tip.append(tip)
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
+        if self.settings.actuation != "selection":  # Python models force a single thread anyway
+            problem.nthreads = self.settings.threads
         return problem, handles
 
     def tip_position(self, x: np.ndarray) -> np.ndarray:
