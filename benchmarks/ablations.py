@@ -4,7 +4,8 @@ Run: taskset -c 0 python benchmarks/ablations.py
 (a) actuation: hinge inputs penalised (native, the default) vs a 4-input selection (Python) vs full
     actuation with zero hinge bounds (the report's), all with the fast strategy;
 (b) preplanning grid: 3000 nodes of 2 ms (the report's) vs 750 nodes of 8 ms;
-(c) joint-limit barrier on the MPC hot path: relaxed log barrier (Python) vs native quadratic.
+(c) joint-limit barrier on the MPC hot path: relaxed log barrier (Python) vs native quadratic;
+(d) PMPC on the circle with and without the terminal pull to the preplanned state.
 """
 
 from __future__ import annotations
@@ -80,8 +81,9 @@ def main() -> None:
             + " |"
         )
     md = (
-        "Headline task (rotated, (x, 0.1, -1), f = 4, H = 20, fast strategy), one variable "
-        "changed at a time.\n\n" + "\n".join(lines)
+        "Headline task (rotated, (x, 0.1, -1), f = 4, H = 20, fast strategy; (d): the circle), "
+        "one variable changed at a time. Errors over the last 0.6 s (setpoint) or the whole "
+        "run (circle).\n\n" + "\n".join(lines)
     )
     record("ablations", rows, md, "taskset -c 0 python benchmarks/ablations.py")
 

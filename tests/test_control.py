@@ -473,3 +473,39 @@ def test_mpc_settings_validation():
     assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
     assert MpcSettings().iterations == 1
     assert MpcSettings().problem_settings.actuation == "penalized"
+
+
+def test_problems_are_single_threaded():
+    from pacro.control import ProblemFactory, ProblemSettings
+    from pacro.models import get_configuration
+
+    model = load_pinocchio(preset_params("default", "rotated"))
+    x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
+    factory = ProblemFactory(model, x0, np.array([150.0, 125.0, 40.0, 60.0]), ProblemSettings())
+    problem, _ = factory.build(5, 0.008)
+    assert problem.nthreads == 1
+    with pytest.raises(ParameterError, match="threads"):
+        ProblemSettings(threads=0)
+
+
+def test_penalized_hinge_inputs_stay_negligible():
+    from pacro.control import CostWeights, MpcController, ProblemFactory, ProblemSettings
+    from pacro.models import get_configuration
+
+    model = load_pinocchio(preset_params("default", "rotated"))
+    x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
+    factory = ProblemFactory(
+        model,
+        x0,
+        np.array([150.0, 125.0, 40.0, 60.0]),
+        ProblemSettings(weights=CostWeights.tracking()),
+    )
+    target = circle(factory.tip_position(x0), duration=0.5)
+    controller = MpcController(factory, target, MpcSettings())
+    controller.reset(x0)
+    us = np.asarray(controller.solver.us)
+    assert us.shape == (20, 6)
+    # The planner's hinge inputs are never applied: they must stay far below the pendulum's
+    # gravity torque at 1 deg of tilt (0.5 kg * 9.81 m/s^2 * 0.15 m * sin 1 deg ~ 1.3e-2 N m).
+    assert np.abs(us[:, 4:]).max() < 1e-4
+    assert np.abs(us[:, :4]).max() > 1.0  # while the arm inputs do the work

@@ -303,7 +303,10 @@ class ProblemFactory:
         terminal, tip, handles.plan = self._node(dts[-1], True, with_angle_barrier, 0.0)
         handles.tip.append(tip)
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
-        if self.settings.actuation != "selection":  # Python models force a single thread anyway
+        python_models = self.settings.actuation == "selection" or (
+            self.settings.joint_barrier == "log" and self.settings.weights.joint_limits > 0
+        )
+        if not python_models:  # Python-derived models already force a single thread
             problem.nthreads = self.settings.threads
         return problem, handles
 
