@@ -303,10 +303,9 @@ class ProblemFactory:
         terminal, tip, handles.plan = self._node(dts[-1], True, with_angle_barrier, 0.0)
         handles.tip.append(tip)
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
-        python_models = self.settings.actuation == "selection" or (
-            self.settings.joint_barrier == "log" and self.settings.weights.joint_limits > 0
-        )
-        if not python_models:  # Python-derived models already force a single thread
+        # Once any Python-derived model exists in the process, Crocoddyl runs single-threaded
+        # (and warns on stderr if nthreads is set): only set it where it differs.
+        if problem.nthreads != self.settings.threads:
             problem.nthreads = self.settings.threads
         return problem, handles
 
