@@ -10,9 +10,12 @@ Run: taskset -c 0 python benchmarks/ablations.py
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from _record import record
 
 from pacro.control import (
+    CircleTask,
     CostWeights,
     MpcSettings,
     PreplanSettings,
@@ -62,6 +65,11 @@ def main() -> None:
         )
         result = run(TASK, RunConfig(controller="mpc", mpc=mpc))
         rows.append(_row(f"(c) mpc, joint barrier={barrier}", result))
+        print(rows[-1], flush=True)
+    for plan_weight in (100.0, 0.0):
+        weights = replace(CostWeights.tracking(), terminal_plan=plan_weight)
+        result = run(CircleTask(), RunConfig(weights=weights))
+        rows.append(_row(f"(d) pmpc circle, terminal_plan={plan_weight:g}", result))
         print(rows[-1], flush=True)
     keys = [
         "variant",
