@@ -93,6 +93,14 @@ def _check_shape(radius: float, omega: int) -> None:
         raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
 
 
+def _planar(radius: float, omega: int, duration: float, dt: float, plane: str):
+    """Validated grid, phase omega * 2 pi t / duration, zero offsets and the plane's axes."""
+    _check_shape(radius, omega)
+    t = _grid(duration, dt)
+    axes = _plane_axes(plane)
+    return t, omega * 2.0 * np.pi * t / duration, np.zeros((t.size, 3)), axes
+
+
 def _plane_axes(plane: str) -> tuple[int, int, int]:
     """Indices of the (first, second, normal) axes of a plane name."""
     if plane not in PLANES:
@@ -137,11 +145,7 @@ def circle(
     The offset is ``r (sin(omega theta), 1 - cos(omega theta))`` in the plane's two axes, with
     ``theta = 2 pi t / duration``; the sign of ``omega`` sets the direction.
     """
-    _check_shape(radius, omega)
-    t = _grid(duration, dt)
-    a, b, _ = _plane_axes(plane)
-    phase = omega * 2.0 * np.pi * t / duration
-    offset = np.zeros((t.size, 3))
+    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = radius * (1.0 - np.cos(phase))
     offset *= _ramp(t, ramp_time)[:, None]
@@ -163,16 +167,9 @@ def spiral(
     The height rises linearly over the first half and returns over the second; the trajectory
     starts at ``p0``.
     """
-    if not (math.isfinite(radius) and radius > 0):
-        raise ParameterError("radius", radius, "a finite number > 0 [m]")
     if not math.isfinite(height):
         raise ParameterError("height", height, "a finite number [m]")
-    if not isinstance(omega, int) or omega == 0:
-        raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
-    t = _grid(duration, dt)
-    a, b, n = _plane_axes(plane)
-    phase = omega * 2.0 * np.pi * t / duration
-    offset = np.zeros((t.size, 3))
+    t, phase, offset, (a, b, n) = _planar(radius, omega, duration, dt, plane)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = radius * (np.cos(phase) - 1.0)
     half = duration / 2.0
@@ -192,11 +189,7 @@ def figure_eight(
     ramp_time: float = 0.0,
 ) -> Trajectory:
     """A lemniscate of Gerono through ``p0``: (r sin(w theta), r/2 sin(2 w theta))."""
-    _check_shape(radius, omega)
-    t = _grid(duration, dt)
-    a, b, _ = _plane_axes(plane)
-    phase = omega * 2.0 * np.pi * t / duration
-    offset = np.zeros((t.size, 3))
+    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = 0.5 * radius * np.sin(2.0 * phase)
     offset *= _ramp(t, ramp_time)[:, None]
