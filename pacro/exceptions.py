@@ -134,7 +134,3 @@ class BarrierDomainError(PacroError, ValueError):
             f"is not strictly inside the bound {bound:.6g}; use the relaxed barrier for "
             "infeasible iterates"
         )
-
-
-class SolverError(PacroError, RuntimeError):
-    """An optimal-control solve failed in a way that leaves no usable result."""
