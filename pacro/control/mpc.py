@@ -205,6 +205,7 @@ class MpcController:
         self._u0 = np.zeros(self.nu)
         self._gain = np.zeros((self.nu, factory.state.ndx))
         self._x_nominal = np.zeros((f + 1, factory.state.nx))
+        self._last_solve_step = n_total - 1 - int(self._offsets[-1])
 
     # -- internals --------------------------------------------------------------------------
     def _set_references(self, sim_step: int) -> None:
@@ -252,13 +253,15 @@ class MpcController:
         """Arm torques for state ``x`` (q, v) at simulation time ``t`` [s].
 
         Re-solves every ``factor`` calls (from the state given), holding the torque or applying
-        the feedback gains in between.
+        the feedback gains in between. The returned array is reused by the next call.
         """
         f = self.settings.factor
         j = self._step % f
         if j == 0:
             start = time.perf_counter()
-            self._solve(x, self._step, self.settings.iterations, warm=True)
+            # References are indexed by the time given (held after the end of the task).
+            sim_step = min(int(round(t / self.settings.sim_dt)), self._last_solve_step)
+            self._solve(x, sim_step, self.settings.iterations, warm=True)
             self.stats.times.append(time.perf_counter() - start)
             self.stats.iterations.append(int(self.solver.iter))
             self.stats.costs.append(float(self.solver.cost))
