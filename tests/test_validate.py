@@ -240,3 +240,11 @@ def test_cli_bad_input_exits_2_one_line_no_json(case, tmp_path):
 def test_loading_errors_are_typed():
     with pytest.raises(ModelFileError):
         ModelPair.load("/nonexistent.urdf", "/nonexistent.xml")
+
+
+def test_cli_urdf_without_mjcf_is_a_usage_error(tmp_path):
+    urdf = tmp_path / "a.urdf"
+    urdf.write_text(FILES.urdf)
+    result = CliRunner().invoke(main, ["validate-models", "--urdf", str(urdf)])
+    assert result.exit_code == 2
+    assert "--urdf and --mjcf go together" in result.output
