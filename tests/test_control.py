@@ -472,6 +472,7 @@ def test_mpc_settings_validation():
     assert MpcSettings().node_factors == [4] * 20
     assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
     assert MpcSettings().iterations == 1
+    assert MpcSettings(horizon=5).iterations == 3
     assert MpcSettings().problem_settings.actuation == "penalized"
 
 

@@ -26,8 +26,8 @@ class MpcSettings:
         horizon: Number of nodes H.
         factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
         strategy: ``"fast"`` or ``"baseline"`` (see :data:`STRATEGIES`).
-        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, 1 for fast:
-            real-time iteration).
+        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline; for fast, one
+            real-time iteration, or up to 3 when the horizon is shorter than 10 nodes).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -108,7 +108,11 @@ class MpcSettings:
         """Iteration budget per online solve."""
         if self.max_iterations is not None:
             return self.max_iterations
-        return 100 if self.strategy == "baseline" else 1
+        if self.strategy == "baseline":
+            return 100
+        # One real-time iteration; a horizon shorter than 10 nodes is too crude for one
+        # iteration to balance (benchmarks/results/speed.md), so it gets up to three.
+        return 1 if self.horizon >= 10 else 3
 
     @property
     def use_feedback(self) -> bool:
