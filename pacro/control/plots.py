@@ -12,8 +12,12 @@ from .run import RunResult
 
 
 def _save(fig, path: Path) -> Path:
+    """Write ``fig`` as PNG (atomically) and close it."""
+    import matplotlib.pyplot as plt
+
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=110)
+    plt.close(fig)
     write_atomic(path, buffer.getvalue())
     return path
 
@@ -40,7 +44,6 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
     fig.suptitle("Pendulum tip position")
     fig.tight_layout()
     written.append(_save(fig, out_dir / "tip.png"))
-    plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(8, 3.5))
     ax.plot(rec.t, rec.angle_deg, label="closed loop")
@@ -51,7 +54,6 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     written.append(_save(fig, out_dir / "angle.png"))
-    plt.close(fig)
 
     limits = result.torque_limits
     fig, axes = plt.subplots(rec.tau.shape[1], 1, figsize=(8, 7), sharex=True)
@@ -64,7 +66,6 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
     fig.suptitle("Arm torques")
     fig.tight_layout()
     written.append(_save(fig, out_dir / "torques.png"))
-    plt.close(fig)
 
     if result.task.kind == "path":
         fig = plt.figure(figsize=(6, 6))
@@ -83,5 +84,4 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
         ax.legend(loc="best", fontsize=8)
         fig.tight_layout()
         written.append(_save(fig, out_dir / "trace3d.png"))
-        plt.close(fig)
     return written

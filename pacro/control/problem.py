@@ -314,9 +314,3 @@ class ProblemFactory:
         data = self.model.createData()
         pin.framesForwardKinematics(self.model, data, x[: self.model.nq])
         return data.oMf[self.tip_id].translation.copy()
-
-    def rotation_vector(self, x: np.ndarray) -> np.ndarray:
-        """log3(R_upright^T R_pendulum) of a state: the quantity PMPC's angle barrier bounds."""
-        data = self.model.createData()
-        pin.framesForwardKinematics(self.model, data, x[: self.model.nq])
-        return pin.log3(self.r_upright.T @ data.oMf[self.tip_id].rotation)

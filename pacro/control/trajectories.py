@@ -16,7 +16,6 @@ from ..exceptions import ParameterError, TrajectoryFileError, UnknownNameError
 
 DIRECTIONS = {"x": 0, "y": 1, "z": 2}
 PLANES = ("xz", "xy", "yz")
-SETPOINT_DISTANCES = (0.05, 0.1, 0.15)  # [m], the report's 18 tasks with x/y/z and -1/+1
 
 
 @dataclass(frozen=True)

@@ -23,6 +23,19 @@ def _pin_kind(model: pin.Model, jid: int) -> str:
     return short
 
 
+def unconstrained_copy(mm: mujoco.MjModel, *extra: mujoco.mjtDisableBit) -> mujoco.MjModel:
+    """A copy of ``mm`` without the MuJoCo constraints that Pinocchio has no counterpart for.
+
+    Friction loss (a soft constraint) and equality constraints (e.g. from URDF ``<mimic>``) are
+    always switched off; ``extra`` flags (contacts, joint limits) as the comparison needs.
+    """
+    local = mm.__copy__()
+    for flag in (mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS, mujoco.mjtDisableBit.mjDSBL_EQUALITY,
+                 *extra):  # fmt: skip
+        local.opt.disableflags |= int(flag)
+    return local
+
+
 _MJ_KIND = {
     int(mujoco.mjtJoint.mjJNT_HINGE): "revolute",
     int(mujoco.mjtJoint.mjJNT_SLIDE): "prismatic",

@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from ._pair import ModelPair
+from ._pair import ModelPair, unconstrained_copy
 from .report import ValidationSettings
 
 SUPPORTED_INTEGRATORS = ("Euler", "RK4")
@@ -59,12 +59,9 @@ def rollout(pair: ModelPair, settings: ValidationSettings) -> RolloutErrors | No
     name = _integrator_name(mm)
     if name not in SUPPORTED_INTEGRATORS or settings.rollout_time <= 0:
         return None
-    mm_local = mm.__copy__()
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS)
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_EQUALITY)
     # Pinocchio has no contacts, joint-limit or friction-loss constraints: compare without them.
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_LIMIT)
+    mm_local = unconstrained_copy(mm, mujoco.mjtDisableBit.mjDSBL_CONTACT,
+                                  mujoco.mjtDisableBit.mjDSBL_LIMIT)  # fmt: skip
     md = mujoco.MjData(mm_local)
     h = float(mm.opt.timestep)
     steps = max(1, int(round(settings.rollout_time / h)))

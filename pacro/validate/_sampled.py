@@ -8,7 +8,7 @@ import mujoco
 import numpy as np
 import pinocchio as pin
 
-from ._pair import ModelPair
+from ._pair import ModelPair, unconstrained_copy
 from .report import ValidationSettings
 
 
@@ -50,9 +50,7 @@ def compare_sampled(pair: ModelPair, settings: ValidationSettings) -> SampledErr
     """
     pm, mm = pair.pin_model, pair.mj_model
     pd = pm.createData()
-    mm_local = mm.__copy__()
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_FRICTIONLOSS)
-    mm_local.opt.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_EQUALITY)
+    mm_local = unconstrained_copy(mm)
     md = mujoco.MjData(mm_local)
     states = draw_states(pair, settings)
     n, nv = settings.samples, pair.nv
