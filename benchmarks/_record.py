@@ -7,7 +7,7 @@ import platform
 import sys
 from pathlib import Path
 
-from pacro.models import write_atomic
+from pacro._io import write_atomic
 
 RESULTS = Path(__file__).resolve().parent / "results"
 

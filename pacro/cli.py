@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import functools
 import logging
 import sys
 from collections.abc import Callable
@@ -11,29 +10,9 @@ from typing import Any
 
 import click
 
-from .exceptions import InputError, PacroError
+from ._cli_errors import EXIT_FAILED, _handle_errors
 from .models import MOUNTS, PRESETS, TORQUE_LIMITS, PendulumParams, generate, preset_params
 from .models import write_model_files as _write_model_files
-
-EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
-
-
-def _handle_errors(func: Callable[..., Any]) -> Callable[..., Any]:
-    """Turn library errors into a one-line message and an exit code (2 input, 1 failure)."""
-
-    @functools.wraps(func)
-    def wrapper(*args: Any, **kwargs: Any) -> Any:
-        ctx = click.get_current_context()
-        verbose = bool(ctx.find_root().params.get("verbose"))
-        try:
-            return func(*args, **kwargs)
-        except PacroError as e:
-            if verbose:
-                raise
-            click.echo(f"error: {e}", err=True)
-            ctx.exit(EXIT_INPUT if isinstance(e, InputError) else EXIT_FAILED)
-
-    return wrapper
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -199,7 +178,7 @@ def validate_models(
     """
     import json
 
-    from .models import write_atomic
+    from ._io import write_atomic
     from .validate import (
         Tolerances,
         ValidationSettings,
@@ -495,8 +474,8 @@ def benchmark_speed(
     import json
     import shlex
 
-    from .control.benchmark import run_speed_benchmark, speed_cases, speed_markdown
-    from .models import write_atomic
+    from ._io import write_atomic
+    from .experiments.speed import run_speed_benchmark, speed_cases, speed_markdown
 
     cases = speed_cases(
         _int_list(horizons, "--horizons"),
@@ -526,6 +505,10 @@ def benchmark_speed(
     click.echo(table)
     click.echo(f"wrote {out_dir / 'speed.json'}\nwrote {out_dir / 'speed.md'}")
 
+
+from ._cli_sweep import sweep  # noqa: E402  (needs main's helpers; registered last)
+
+main.add_command(sweep)
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

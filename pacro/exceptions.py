@@ -134,3 +134,31 @@ class BarrierDomainError(PacroError, ValueError):
             f"is not strictly inside the bound {bound:.6g}; use the relaxed barrier for "
             "infeasible iterates"
         )
+
+
+class OutputError(InputError):
+    """An output or results folder cannot be written, or holds nothing to read.
+
+    Attributes:
+        path: The folder or file.
+        problem: What is wrong.
+    """
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path = path
+        self.problem = problem
+        super().__init__(f"{path}: {problem}")
+
+
+class SchedulerError(InputError):
+    """A Dask scheduler cannot be reached, or the cluster extra is not installed.
+
+    Attributes:
+        address: The scheduler address.
+        problem: What went wrong.
+    """
+
+    def __init__(self, address: str, problem: str) -> None:
+        self.address = address
+        self.problem = problem
+        super().__init__(f"Dask scheduler {address}: {problem}")

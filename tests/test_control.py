@@ -419,7 +419,7 @@ def test_cli_trajectory_file_error_names_row(tmp_path):
 
 
 def test_speed_benchmark_rows_and_speedup(tmp_path):
-    from pacro.control.benchmark import SPEED_KEYS, run_speed_benchmark, speed_cases
+    from pacro.experiments.speed import SPEED_KEYS, run_speed_benchmark, speed_cases
 
     cases = speed_cases([10], [4], tasks=["mpc-setpoint"], extra=(), duration=0.3)
     assert [(c.strategy, c.horizon, c.factor) for c in cases] == [

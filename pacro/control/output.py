@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..models import write_atomic
+from .._io import write_atomic
 from .run import RunResult
 
 

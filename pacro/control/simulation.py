@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import dataclass
 from typing import Protocol
@@ -10,6 +11,8 @@ import mujoco
 import numpy as np
 
 from ..exceptions import ParameterError
+
+log = logging.getLogger(__name__)
 
 FALL_ANGLE_DEG = 45.0
 """Tilt [deg] beyond which the pendulum counts as fallen (the report: a mean error above 10 deg
@@ -55,6 +58,21 @@ class SimulationRecord:
     reason: str
 
 
+def _log_warning(message: str) -> None:
+    log.warning("MuJoCo: %s", message.strip())
+
+
+def route_mujoco_warnings() -> None:
+    """Send MuJoCo's warnings to :mod:`logging` instead of stderr and ``./MUJOCO_LOG.TXT``.
+
+    MuJoCo's default handler appends every warning (e.g. an unstable simulation) to a log file
+    in the current directory; pacro flags instabilities in the run's record instead and writes
+    no file it was not asked to write.
+    """
+    if mujoco.get_mju_user_warning() is not _log_warning:
+        mujoco.set_mju_user_warning(_log_warning)
+
+
 def pendulum_angle_deg(pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
     """Angle [deg] between the vector pivot -> tip and world z, row by row."""
     d = np.atleast_2d(tip) - np.atleast_2d(pivot)
@@ -83,6 +101,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         raise ParameterError("steps", steps, f"in [1, {targets.shape[0]}]")
     if not (math.isfinite(fall_angle_deg) and 0 < fall_angle_deg <= 180):
         raise ParameterError("fall_angle_deg", fall_angle_deg, "in (0, 180]")
+    route_mujoco_warnings()
     data = mujoco.MjData(mj_model)
     data.qpos[:] = q0
     data.qvel[:] = 0.0

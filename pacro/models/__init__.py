@@ -9,7 +9,6 @@ from .loaders import (
     load_mujoco_xml,
     load_pinocchio,
     load_pinocchio_urdf,
-    write_atomic,
     write_model_files,
 )
 from .mjcf import MjcfOptions, to_mjcf, to_scene_mjcf
@@ -61,6 +60,5 @@ __all__ = [
     "to_mjcf",
     "to_scene_mjcf",
     "to_urdf",
-    "write_atomic",
     "write_model_files",
 ]

@@ -3,11 +3,11 @@
 from __future__ import annotations
 
 import os
-import tempfile
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
 
+from .._io import write_atomic
 from ..exceptions import ModelFileError
 from .configurations import configurations_for
 from .mjcf import MjcfOptions, to_mjcf, to_scene_mjcf
@@ -64,20 +64,6 @@ def generate(params: WamParams | None = None, options: MjcfOptions | None = None
     files = ModelFiles(robot.name, to_urdf(robot), mjcf, "")
     scene = to_scene_mjcf(files.mjcf_filename, robot.name)
     return ModelFiles(robot.name, files.urdf, mjcf, scene)
-
-
-def write_atomic(path: Path, text: str | bytes) -> None:
-    """Write a file through a temporary file and a rename, so it is never half-written."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(text.encode() if isinstance(text, str) else text)
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
 
 
 def write_model_files(files: ModelFiles, out_dir: str | os.PathLike) -> list[Path]:

@@ -7,9 +7,7 @@ from collections.abc import Callable, Iterable
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
-from .mpc import MpcSettings
-from .run import RunConfig, run
-from .tasks import CircleTask, SetpointTask, SpiralTask
+from ..control import CircleTask, MpcSettings, RunConfig, SetpointTask, SpiralTask, run
 
 SPEED_KEYS = (
     "task", "strategy", "horizon", "factor", "solve_time_median_s", "solve_time_p95_s",

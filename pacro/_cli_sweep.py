@@ -1,0 +1,230 @@
+"""``pacro sweep``: thin commands over :mod:`pacro.experiments` (parse, run, print, write)."""
+
+from __future__ import annotations
+
+import shlex
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import click
+
+from ._cli_errors import _handle_errors
+
+
+def _split(value: str, option: str) -> list[str]:
+    items = [v.strip() for v in value.split(",") if v.strip()]
+    if not items:
+        raise click.BadParameter(f"{value!r} is an empty list", param_hint=option)
+    return items
+
+
+def _choices(value: str, option: str, choices: Sequence[str]) -> list[str]:
+    items = _split(value, option)
+    bad = [v for v in items if v not in choices]
+    if bad:
+        raise click.BadParameter(f"unknown {', '.join(map(repr, bad))}; choose from "
+                                 f"{', '.join(choices)}", param_hint=option)  # fmt: skip
+    return items
+
+
+def _numbers(value: str, option: str, kind: type, minimum: float | None = None,
+             exclusive: bool = False) -> list:  # fmt: skip
+    try:
+        items = [kind(v) for v in _split(value, option)]
+    except ValueError:
+        raise click.BadParameter(f"{value!r} is not a comma-separated list of "
+                                 f"{kind.__name__}s", param_hint=option) from None  # fmt: skip
+    for v in items:
+        if v != v or v in (float("inf"), float("-inf")):
+            raise click.BadParameter(f"{v} is not a finite number", param_hint=option)
+        if minimum is not None and (v <= minimum if exclusive else v < minimum):
+            raise click.BadParameter(f"{v} must be {'>' if exclusive else '>='} {minimum}",
+                                     param_hint=option)  # fmt: skip
+    return items
+
+
+def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
+    out = []
+    for value in values:
+        parts = [p.strip() for p in value.split(",")]
+        try:
+            d, dist, o = parts[0], float(parts[1]), int(parts[2])
+            if len(parts) != 3 or d not in ("x", "y", "z") or o not in (-1, 1) or not dist > 0:
+                raise ValueError
+        except (ValueError, IndexError):
+            raise click.BadParameter(f"{value!r}: give DIRECTION,DISTANCE,ORIENTATION, e.g. "
+                                     "x,0.1,-1 (direction x|y|z, distance > 0 m, orientation "
+                                     "-1|1)", param_hint="--task") from None  # fmt: skip
+        out.append((d, dist, o))
+    return out
+
+
+def _common(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Options shared by the sweep commands."""
+    from .control import CONTROLLERS, STRATEGIES
+    from .models import CONFIGURATIONS, PRESETS
+
+    opts = [
+        click.option("--controller", "controllers", default=",".join(CONTROLLERS[::-1]),
+                     show_default=True, help=f"List of {', '.join(CONTROLLERS)}."),
+        click.option("--config", "configurations", default=",".join(CONFIGURATIONS),
+                     show_default=True, help="List of initial configurations."),
+        click.option("--strategy", "strategies", default="fast", show_default=True,
+                     help=f"List of {', '.join(STRATEGIES)}."),
+        click.option("--preset", "presets", default="default", show_default=True,
+                     help=f"List of {', '.join(PRESETS)}."),
+        click.option("--beta", "betas", default="1.0", show_default=True,
+                     help="PMPC: list of angle-bound scales."),
+        click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
+                     show_default=True, help="Simulated time of each run [s]."),
+        click.option("--out", "out_dir", required=True,
+                     type=click.Path(file_okay=False, path_type=Path),
+                     help="Results folder (a rerun resumes it)."),
+        click.option("--workers", type=click.IntRange(min=1), default=None,
+                     help="Local processes, one run each, pinned [default: cores]."),
+        click.option("--scheduler", default=None,
+                     help="Dask scheduler address (e.g. tcp://host:8786) instead of local."),
+        click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed."),
+        click.option("--progress/--no-progress", default=True, show_default=True,
+                     help="Progress bar on stderr."),
+    ]  # fmt: skip
+    for opt in reversed(opts):
+        func = opt(func)
+    return func
+
+
+def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
+    from .control import CONTROLLERS, STRATEGIES
+    from .models import CONFIGURATIONS, PRESETS
+
+    return {
+        "controllers": _choices(o["controllers"], "--controller", CONTROLLERS),
+        "configurations": _choices(o["configurations"], "--config", list(CONFIGURATIONS)),
+        "strategies": _choices(o["strategies"], "--strategy", STRATEGIES),
+        "presets": _choices(o["presets"], "--preset", PRESETS),
+        "betas": _numbers(o["betas"], "--beta", float, 0.0, exclusive=True),
+        "duration": o["duration"],
+    }
+
+
+def _command_line() -> str:
+    return "pacro " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+
+
+def _run(specs: list, o: dict[str, Any]) -> None:
+    from tqdm import tqdm
+
+    from .experiments import (
+        DaskExecutor,
+        LocalExecutor,
+        ResultStore,
+        plan_sweep,
+        run_sweep,
+        write_report,
+    )
+
+    if o["workers"] is not None and o["scheduler"] is not None:
+        raise click.UsageError("give --workers or --scheduler, not both")
+    store = ResultStore(o["out_dir"])
+    plan = plan_sweep(specs, store, o["retry_failed"])
+    executor = DaskExecutor(o["scheduler"]) if o["scheduler"] else LocalExecutor(o["workers"])
+    where = o["scheduler"] or f"{executor.workers} local worker(s)"
+    click.echo(f"{len(plan.specs)} runs, {plan.skipped} already recorded, "
+               f"{len(plan.pending)} to run on {where}", err=True)  # fmt: skip
+    store.add_command(_command_line())
+    counts = dict.fromkeys(("ok", "fell", "failed"), 0)
+    try:
+        with tqdm(total=len(plan.pending), disable=not o["progress"], file=sys.stderr,
+                  unit="run", dynamic_ncols=True) as bar:  # fmt: skip
+            for record in run_sweep(plan, store, executor):
+                counts[record["status"]] += 1
+                bar.set_postfix(counts, refresh=False)
+                bar.update()
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: rerun the same command to resume ({store.root})", err=True)
+        click.get_current_context().exit(130)
+    finally:
+        if isinstance(executor, DaskExecutor):
+            executor.close()
+    for path in write_report(store):
+        click.echo(f"wrote {path}")
+
+
+@click.group("sweep")
+def sweep() -> None:
+    """Resumable grids of runs (local processes or a Dask cluster) and their reports."""
+
+
+@sweep.command("setpoints")
+@click.option("--task", "tasks", multiple=True, metavar="D,DIST,O",
+              help="Setpoint (repeatable), e.g. x,0.1,-1 [default: the report's 18].")
+@click.option("--horizon", "horizons", default="5,10,20", show_default=True,
+              help="List of MPC horizons H.")
+@click.option("--factor", "factors", default="1,2,4", show_default=True,
+              help="List of integration factors f.")
+@_common
+@_handle_errors
+def sweep_setpoints(tasks: tuple[str, ...], horizons: str, factors: str, **o: Any) -> None:
+    """Setpoint grid (report experiment 1: 4 configurations x 18 tasks x H x f)."""
+    from .experiments import REPORT_SETPOINTS, setpoint_grid
+
+    specs = setpoint_grid(
+        tasks=_setpoints(tasks) if tasks else REPORT_SETPOINTS,
+        horizons=_numbers(horizons, "--horizon", int, 1),
+        factors=_numbers(factors, "--factor", int, 1),
+        **_common_lists(o),
+    )
+    _run(specs, o)
+
+
+@sweep.command("paths")
+@click.option("--shape", "shapes", default="circle,spiral,figure-eight", show_default=True,
+              help="List of circle, spiral, figure-eight.")
+@click.option("--plane", "planes", default="xz,xy,yz", show_default=True,
+              help="List of planes.")
+@click.option("--radius", "radii", default=None,
+              help="List of radii [m] [default: each shape's run-command default].")
+@click.option("--revolutions", default=None,
+              help="List of revolutions per run [default: each shape's default].")
+@click.option("--height", type=click.FloatRange(min=0, min_open=True), default=None,
+              help="Spiral height [m] [default: 0.12].")
+@click.option("--horizon", "horizons", default="20", show_default=True,
+              help="List of MPC horizons H.")
+@click.option("--factor", "factors", default="4", show_default=True,
+              help="List of integration factors f.")
+@_common
+@_handle_errors
+def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | None,
+                height: float | None, horizons: str, factors: str,
+                **o: Any) -> None:  # fmt: skip
+    """Path grid: circle, spiral and figure eight in several planes (report experiment 2)."""
+    from .experiments import PATH_SHAPES, PLANES, path_grid
+
+    revs = _numbers(revolutions, "--revolutions", int) if revolutions else None
+    if revs and 0 in revs:
+        raise click.BadParameter("0 revolutions is no path", param_hint="--revolutions")
+    specs = path_grid(
+        shapes=_choices(shapes, "--shape", PATH_SHAPES),
+        planes=_choices(planes, "--plane", PLANES),
+        radii=_numbers(radii, "--radius", float, 0.0, exclusive=True) if radii else None,
+        revolutions=revs,
+        height=height,
+        horizons=_numbers(horizons, "--horizon", int, 1),
+        factors=_numbers(factors, "--factor", int, 1),
+        **_common_lists(o),
+    )
+    _run(specs, o)
+
+
+@sweep.command("report")
+@click.argument("folder", type=click.Path(file_okay=False, path_type=Path))
+@_handle_errors
+def sweep_report(folder: Path) -> None:
+    """Rebuild results.csv/.parquet, report.md and the heat maps of a results folder."""
+    from .experiments import ResultStore, write_report
+
+    for path in write_report(ResultStore(folder)):
+        click.echo(f"wrote {path}")
+

@@ -1,0 +1,47 @@
+"""Experiments: grids of closed-loop runs, executors (local pool, Dask), result store, report."""
+
+from .executors import DaskExecutor, Executor, LocalExecutor, available_cores
+from .grid import (
+    PATH_SHAPES,
+    PLANES,
+    REPORT_FACTORS,
+    REPORT_HORIZONS,
+    REPORT_SETPOINTS,
+    TASK_KINDS,
+    RunSpec,
+    path_grid,
+    setpoint_grid,
+)
+from .record import STATUSES, execute, failed_record, flatten, ok_record
+from .report import cell_table, falls_table, heatmap_png, write_report
+from .store import ResultStore
+from .sweep import SweepPlan, plan_sweep, run_sweep
+
+__all__ = [
+    "PATH_SHAPES",
+    "PLANES",
+    "REPORT_FACTORS",
+    "REPORT_HORIZONS",
+    "REPORT_SETPOINTS",
+    "STATUSES",
+    "TASK_KINDS",
+    "DaskExecutor",
+    "Executor",
+    "LocalExecutor",
+    "ResultStore",
+    "RunSpec",
+    "SweepPlan",
+    "available_cores",
+    "cell_table",
+    "execute",
+    "failed_record",
+    "falls_table",
+    "flatten",
+    "heatmap_png",
+    "ok_record",
+    "path_grid",
+    "plan_sweep",
+    "run_sweep",
+    "setpoint_grid",
+    "write_report",
+]

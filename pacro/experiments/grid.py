@@ -1,0 +1,221 @@
+"""Grids of runs: one frozen, picklable :class:`RunSpec` per run, and the report's grids."""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import asdict, dataclass
+
+from ..control import (
+    CONTROLLERS,
+    STRATEGIES,
+    CircleTask,
+    FigureEightTask,
+    MpcSettings,
+    RunConfig,
+    SetpointTask,
+    SpiralTask,
+    Task,
+)
+from ..exceptions import ParameterError, UnknownNameError
+from ..models import CONFIGURATIONS, PRESETS
+
+PATH_SHAPES: tuple[str, ...] = ("circle", "spiral", "figure-eight")
+"""Moving-path tasks of ``pacro sweep paths``."""
+TASK_KINDS: tuple[str, ...] = ("setpoint", *PATH_SHAPES)
+PLANES: tuple[str, ...] = ("xz", "xy", "yz")
+
+REPORT_SETPOINTS: tuple[tuple[str, float, int], ...] = tuple(
+    (d, dist, o) for d in ("x", "y", "z") for dist in (0.05, 0.1, 0.15) for o in (-1, 1)
+)
+"""The report's 18 setpoint reaches (direction, distance [m], orientation)."""
+REPORT_HORIZONS: tuple[int, ...] = (5, 10, 20)
+REPORT_FACTORS: tuple[int, ...] = (1, 2, 4)
+
+_PATH_DEFAULTS = {  # radius [m], revolutions, height [m] (spiral only): the run commands' defaults
+    "circle": (0.1, 4, None),
+    "spiral": (0.1, 2, 0.12),
+    "figure-eight": (0.1, 2, None),
+}
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """Every setting of one run of a sweep; the same run as ``pacro run-*`` with these options.
+
+    Attributes:
+        task: ``"setpoint"``, ``"circle"``, ``"spiral"`` or ``"figure-eight"``.
+        configuration: Named initial configuration (Table I).
+        controller: ``"mpc"`` or ``"pmpc"``.
+        strategy: ``"fast"`` or ``"baseline"``.
+        preset: Model preset.
+        horizon: MPC nodes H.
+        factor: Integration factor f (node dt = f x 2 ms).
+        beta: PMPC: scale of the preplanned angle bound [-].
+        duration: Simulated time [s].
+        direction: Setpoint: ``"x"``, ``"y"`` or ``"z"``.
+        distance: Setpoint: step length [m].
+        orientation: Setpoint: -1 or +1.
+        plane: Path: plane of the figure.
+        radius: Path: radius (figure eight: half width) [m].
+        revolutions: Path: revolutions (loops) over the run; the sign sets the direction.
+        height: Spiral: peak height at half time [m].
+    """
+
+    task: str = "setpoint"
+    configuration: str = "rotated"
+    controller: str = "pmpc"
+    strategy: str = "fast"
+    preset: str = "default"
+    horizon: int = 20
+    factor: int = 4
+    beta: float = 1.0  # [-]
+    duration: float = 6.0  # [s]
+    direction: str | None = None
+    distance: float | None = None  # [m]
+    orientation: int | None = None
+    plane: str | None = None
+    radius: float | None = None  # [m]
+    revolutions: int | None = None
+    height: float | None = None  # [m]
+
+    def __post_init__(self) -> None:
+        for name, value, choices in (
+            ("task", self.task, TASK_KINDS),
+            ("configuration", self.configuration, tuple(CONFIGURATIONS)),
+            ("controller", self.controller, CONTROLLERS),
+            ("strategy", self.strategy, STRATEGIES),
+            ("preset", self.preset, PRESETS),
+        ):
+            if value not in choices:
+                raise UnknownNameError(name, value, choices)
+        if not (math.isfinite(self.duration) and self.duration > 0):
+            raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
+        self.mpc_settings()  # horizon, factor and beta are checked where they are defined
+        self.build_task()
+
+    @property
+    def key(self) -> str:
+        """Stable identifier of the settings (the record's file name)."""
+        text = json.dumps(asdict(self), sort_keys=True)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+    @property
+    def label(self) -> str:
+        """Short human-readable name of the task, e.g. ``(x, 0.1, -1)`` or ``circle xz``."""
+        if self.task == "setpoint":
+            return f"({self.direction}, {self.distance:g}, {self.orientation:+d})"
+        return f"{self.task} {self.plane}"
+
+    def grid_keys(self) -> dict:
+        """The settings as a flat record (every field, ``None`` where it does not apply)."""
+        return asdict(self)
+
+    def build_task(self) -> Task:
+        """The control task of this run."""
+        if self.task == "setpoint":
+            if None in (self.direction, self.distance, self.orientation):
+                raise ParameterError("setpoint", (self.direction, self.distance,
+                                                  self.orientation),
+                                     "direction, distance and orientation all given")  # fmt: skip
+            return SetpointTask(self.direction, self.distance, self.orientation)
+        if None in (self.plane, self.radius, self.revolutions):
+            raise ParameterError(self.task, (self.plane, self.radius, self.revolutions),
+                                 "plane, radius and revolutions all given")  # fmt: skip
+        if self.task == "circle":
+            return CircleTask(self.radius, self.revolutions, self.plane)
+        if self.task == "spiral":
+            if self.height is None:
+                raise ParameterError("height", None, "a spiral height [m]")
+            return SpiralTask(self.radius, self.height, self.revolutions, self.plane)
+        return FigureEightTask(self.radius, self.revolutions, self.plane)
+
+    def mpc_settings(self) -> MpcSettings:
+        """Receding-horizon settings, exactly as ``pacro run-*`` builds them."""
+        return MpcSettings(horizon=self.horizon, factor=self.factor, strategy=self.strategy,
+                           angle_beta=self.beta)  # fmt: skip
+
+    def run_config(self) -> RunConfig:
+        """The run settings, exactly as ``pacro run-*`` builds them from the same options."""
+        return RunConfig(configuration=self.configuration, preset=self.preset,
+                         controller=self.controller, mpc=self.mpc_settings(),
+                         duration=self.duration)  # fmt: skip
+
+
+def _product(**axes: Sequence) -> Iterable[dict]:
+    names = list(axes)
+    for values in itertools.product(*(axes[n] for n in names)):
+        yield dict(zip(names, values, strict=True))
+
+
+def setpoint_grid(
+    controllers: Sequence[str] = ("mpc",),
+    configurations: Sequence[str] = tuple(CONFIGURATIONS),
+    tasks: Sequence[tuple[str, float, int]] = REPORT_SETPOINTS,
+    horizons: Sequence[int] = REPORT_HORIZONS,
+    factors: Sequence[int] = REPORT_FACTORS,
+    strategies: Sequence[str] = ("fast",),
+    presets: Sequence[str] = ("default",),
+    betas: Sequence[float] = (1.0,),
+    duration: float = 6.0,
+) -> list[RunSpec]:
+    """The setpoint grid; the defaults are the report's experiment 1 (648 MPC runs).
+
+    ``betas`` only multiplies PMPC runs (plain MPC has no angle bound to scale).
+    """
+    specs: list[RunSpec] = []
+    for a in _product(controller=controllers, strategy=strategies, preset=presets,
+                      configuration=configurations, horizon=horizons, factor=factors,
+                      task=tasks):  # fmt: skip
+        d, dist, o = a.pop("task")
+        for beta in betas if a["controller"] == "pmpc" else (1.0,):
+            specs.append(RunSpec(task="setpoint", direction=d, distance=dist, orientation=o,
+                                 beta=beta, duration=duration, **a))  # fmt: skip
+    return _unique(specs)
+
+
+def path_grid(
+    shapes: Sequence[str] = PATH_SHAPES,
+    planes: Sequence[str] = PLANES,
+    radii: Sequence[float] | None = None,
+    revolutions: Sequence[int] | None = None,
+    controllers: Sequence[str] = ("mpc", "pmpc"),
+    configurations: Sequence[str] = tuple(CONFIGURATIONS),
+    horizons: Sequence[int] = (20,),
+    factors: Sequence[int] = (4,),
+    strategies: Sequence[str] = ("fast",),
+    presets: Sequence[str] = ("default",),
+    betas: Sequence[float] = (1.0,),
+    height: float | None = None,
+    duration: float = 6.0,
+) -> list[RunSpec]:
+    """The path grid: shapes x planes x radii x revolutions x controllers x configurations.
+
+    ``radii``, ``revolutions`` and ``height`` default to each shape's ``pacro run-*`` default.
+    """
+    for shape in shapes:
+        if shape not in PATH_SHAPES:
+            raise UnknownNameError("path shape", shape, PATH_SHAPES)
+    specs: list[RunSpec] = []
+    for shape in shapes:
+        r0, n0, h0 = _PATH_DEFAULTS[shape]
+        for a in _product(controller=controllers, strategy=strategies, preset=presets,
+                          configuration=configurations, horizon=horizons, factor=factors,
+                          plane=planes, radius=radii or (r0,),
+                          revolutions=revolutions or (n0,)):  # fmt: skip
+            for beta in betas if a["controller"] == "pmpc" else (1.0,):
+                specs.append(RunSpec(task=shape, beta=beta, duration=duration,
+                                     height=(height or h0) if shape == "spiral" else None,
+                                     **a))  # fmt: skip
+    return _unique(specs)
+
+
+def _unique(specs: list[RunSpec]) -> list[RunSpec]:
+    """Drop repeated runs, keeping the first of each (a list option may repeat a value)."""
+    unique: dict[str, RunSpec] = {}
+    for spec in specs:
+        unique.setdefault(spec.key, spec)
+    return list(unique.values())

@@ -1,0 +1,77 @@
+"""One sweep record per run: the grid keys, the status and the run's own summary, flattened."""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+import traceback
+from typing import Any
+
+import numpy as np
+
+from .grid import RunSpec
+
+STATUSES: tuple[str, ...] = ("ok", "fell", "failed")
+"""``ok``: balanced to the end; ``fell``: the pendulum fell or the simulation became unstable
+(a result, data kept); ``failed``: the run raised or its worker process died."""
+
+
+def _plain(value: Any) -> Any:
+    """A JSON- and Parquet-friendly scalar: NaN/inf become None, sequences become JSON text."""
+    if isinstance(value, np.generic):
+        value = value.item()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, list | tuple | np.ndarray):
+        return json.dumps(np.asarray(value).tolist() if isinstance(value, np.ndarray)
+                          else list(value), default=str)  # fmt: skip
+    return value
+
+
+def flatten(tree: dict, prefix: str = "") -> dict:
+    """Nested dicts to one level, keys joined with dots."""
+    flat: dict = {}
+    for k, v in tree.items():
+        name = f"{prefix}{k}"
+        if isinstance(v, dict):
+            flat.update(flatten(v, f"{name}."))
+        else:
+            flat[name] = _plain(v)
+    return flat
+
+
+def ok_record(spec: RunSpec, summary: dict) -> dict:
+    """The record of a run that completed (balanced or fell): grid keys win over the summary."""
+    body = flatten(summary)
+    body.pop("task", None)  # the summary names figure eights "figureeight"; the grid key wins
+    return {**spec.grid_keys(), "key": spec.key, "label": spec.label,
+            "status": "fell" if summary["fell"] else "ok", "error": "", **body}  # fmt: skip
+
+
+def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None) -> dict:
+    """The record of a run that raised or whose worker died."""
+    return {**spec.grid_keys(), "key": spec.key, "label": spec.label, "status": "failed",
+            "error": error, "fell": None, "wall_time_s": wall_time_s}  # fmt: skip
+
+
+def execute(spec: RunSpec) -> dict:
+    """Run one spec in this process and return its record; never raises for a failing run.
+
+    The run is the one ``pacro run-*`` makes from the same options, so its figures are
+    bit-identical to a run alone.
+    """
+    from ..control import run
+    from ..control.simulation import route_mujoco_warnings
+
+    route_mujoco_warnings()
+    start = time.perf_counter()
+    try:
+        result = run(spec.build_task(), spec.run_config())
+    except Exception as e:  # a sweep records any failure of a single run and goes on
+        tb = traceback.extract_tb(e.__traceback__)[-1]
+        where = f" ({os.path.basename(tb.filename)}:{tb.lineno})" if tb else ""
+        return failed_record(spec, f"{type(e).__name__}: {e}{where}",
+                             time.perf_counter() - start)  # fmt: skip
+    return ok_record(spec, result.summary())

@@ -1,0 +1,174 @@
+"""Report of a sweep folder: the report's tables (pandas) and heat maps (matplotlib)."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .._io import write_atomic
+from ..models import CONFIGURATIONS
+from .grid import REPORT_SETPOINTS
+from .store import ResultStore
+
+GROUP = ["controller", "strategy", "preset", "beta"]
+"""A sweep folder may mix these; each combination gets its own tables and figures."""
+CELL = ["configuration", "horizon", "factor"]
+"""The report's cells: configuration x horizon x factor."""
+LOG10_RANGE = (-4.0, -0.5)
+"""Colour range of the heat maps, log10 of the position error [m] (fixed so figures compare)."""
+
+
+def _balanced(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame[frame["status"] == "ok"]
+
+
+def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame:
+    """Per cell: runs, falls, failures, mean errors of the runs that balanced, solver time.
+
+    Args:
+        frame: Sweep records.
+        by: Grouping columns (default: :data:`GROUP` + :data:`CELL`).
+    """
+    by = by or GROUP + CELL
+    g = frame.assign(
+        fell_=frame["status"] == "fell",
+        failed_=frame["status"] == "failed",
+        pos_ok=frame["position_error_m"].where(frame["status"] == "ok"),
+        ang_ok=frame["angle_error_deg"].where(frame["status"] == "ok"),
+    ).groupby(by, dropna=False, sort=True)
+    return g.agg(
+        runs=("key", "size"),
+        falls=("fell_", "sum"),
+        failed=("failed_", "sum"),
+        position_error_m=("pos_ok", "mean"),
+        angle_error_deg=("ang_ok", "mean"),
+        solver_time_s=("solver_time_s", "mean"),
+        deadline_misses=("deadline_misses", "sum"),
+        wall_time_s=("wall_time_s", "sum"),
+    ).reset_index()
+
+
+def falls_table(frame: pd.DataFrame) -> pd.DataFrame:
+    """Falls per report cell (rows) and controller/strategy/preset/beta (columns)."""
+    marked = frame.assign(falls=(frame["status"] == "fell").astype(int))
+    table = marked.pivot_table(index=CELL, columns=GROUP, values="falls", aggfunc="sum",
+                               fill_value=0, margins=True, margins_name="total")  # fmt: skip
+    table.columns = [" ".join(str(c) for c in col) if isinstance(col, tuple) else str(col)
+                     for col in table.columns]  # fmt: skip
+    return table.reset_index()
+
+
+def _markdown(table: pd.DataFrame) -> str:
+    return table.to_markdown(index=False, floatfmt=".3g")
+
+
+def heatmap_png(frame: pd.DataFrame, title: str) -> bytes:
+    """Configuration x task heat map(s) of log10 position error; falls marked x, failures !.
+
+    One panel per (horizon, factor) present in ``frame``.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    cells = sorted(frame.groupby(["horizon", "factor"]).groups)
+    rows = [c for c in CONFIGURATIONS if c in set(frame["configuration"])]
+    present = list(dict.fromkeys(frame["label"]))
+    report_order = [f"({d}, {dist:g}, {o:+d})" for d, dist, o in REPORT_SETPOINTS]
+    cols = [c for c in report_order if c in present] + [c for c in present
+                                                        if c not in report_order]  # fmt: skip
+    horizons = sorted({h for h, _ in cells})
+    factors = sorted({f for _, f in cells})
+    fig, axes = plt.subplots(len(horizons), len(factors), squeeze=False,
+                             figsize=(1.0 + 0.42 * len(cols) * len(factors),
+                                      0.8 + 0.55 * len(rows) * len(horizons) + 0.9))  # fmt: skip
+    image = None
+    for i, h in enumerate(horizons):
+        for j, f in enumerate(factors):
+            ax = axes[i][j]
+            sub = frame[(frame["horizon"] == h) & (frame["factor"] == f)]
+            values = np.full((len(rows), len(cols)), np.nan)
+            for _, r in sub.iterrows():
+                y, x = rows.index(r["configuration"]), cols.index(r["label"])
+                if r["status"] == "ok" and r["position_error_m"] > 0:
+                    values[y, x] = np.log10(r["position_error_m"])
+                else:
+                    ax.text(x, y, "x" if r["status"] == "fell" else "!", ha="center",
+                            va="center", color="red", fontsize=9, fontweight="bold")  # fmt: skip
+            image = ax.imshow(values, cmap="viridis", vmin=LOG10_RANGE[0], vmax=LOG10_RANGE[1],
+                              aspect="auto")  # fmt: skip
+            ax.set_title(f"H = {h}, f = {f}", fontsize=9)
+            ax.set_yticks(range(len(rows)), rows if j == 0 else [""] * len(rows), fontsize=8)
+            ax.set_xticks(range(len(cols)), cols, rotation=90, fontsize=7)
+    fig.suptitle(f"{title}: log10 position error [m]; x fell, ! failed", fontsize=10)
+    fig.colorbar(image, ax=axes, shrink=0.8)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=90)
+    plt.close(fig)
+    return buffer.getvalue()
+
+
+def _group_name(key: tuple) -> str:
+    controller, strategy, preset, beta = key
+    return f"{controller}_{strategy}_{preset}_beta{beta:g}"
+
+
+def write_report(store: ResultStore) -> list[Path]:
+    """Rebuild ``results.csv``, ``results.parquet``, ``report.md`` and the heat maps.
+
+    Returns:
+        The files written.
+    """
+    frame = store.load()
+    written = store.write_tables(frame)
+    lines = ["# Sweep report", ""]
+    commands = store.commands()
+    if commands:
+        lines += ["Produced by:", "", *[f"    {c}" for c in commands], ""]
+    counts = frame["status"].value_counts()
+    lines += [
+        f"{len(frame)} runs: " + ", ".join(f"{counts.get(s, 0)} {s}" for s in
+                                           ("ok", "fell", "failed")) + ".",  # fmt: skip
+        "Errors are means over the runs that balanced (setpoints: last 0.6 s; paths: whole "
+        "run); solver time is the mean total online solver time per run [s]; deadline "
+        "misses are summed over the cell's runs.",
+        "",
+    ]
+    figures = store.root / "figures"
+    for kind, part in ((k, frame[frame["task"] == k]) for k in ("setpoint",)):
+        if part.empty:
+            continue
+        lines += ["## Falls per cell", "", _markdown(falls_table(part)), ""]
+        for key, sub in part.groupby(GROUP, sort=True):
+            name = _group_name(key)
+            title = f"{key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
+            png = figures / f"{kind}_{name}.png"
+            write_atomic(png, heatmap_png(sub, title))
+            written.append(png)
+            lines += [f"## {title}", "", _markdown(cell_table(sub).drop(columns=GROUP)), "",
+                      f"![{title}](figures/{png.name})", ""]  # fmt: skip
+    paths = frame[frame["task"] != "setpoint"]
+    if not paths.empty:
+        by = GROUP + ["configuration", "task", "plane", "radius", "revolutions", "horizon",
+                      "factor"]  # fmt: skip
+        lines += ["## Paths", "", _markdown(cell_table(paths, by)), ""]
+        for key, sub in paths.groupby(GROUP, sort=True):
+            name = _group_name(key)
+            title = f"Paths, {key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
+            png = figures / f"paths_{name}.png"
+            write_atomic(png, heatmap_png(sub, title))
+            written.append(png)
+            lines += [f"![{title}](figures/{png.name})", ""]
+    failed = frame[frame["status"] == "failed"]
+    if not failed.empty:
+        lines += ["## Failed runs", "",
+                  _markdown(failed[["label", "configuration", "controller", "strategy",
+                                    "horizon", "factor", "error"]]), ""]  # fmt: skip
+    report = store.root / "report.md"
+    write_atomic(report, "\n".join(lines))
+    written.append(report)
+    return written

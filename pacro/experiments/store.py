@@ -1,0 +1,127 @@
+"""The result store of a sweep folder: one JSON record per run, tables rebuilt from them."""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
+
+import pandas as pd
+
+from .._io import write_atomic
+from ..exceptions import OutputError
+from .grid import RunSpec
+
+RECORDS = "records"
+RESULTS_CSV = "results.csv"
+RESULTS_PARQUET = "results.parquet"
+COMMANDS = "commands.txt"
+
+FIRST_COLUMNS: tuple[str, ...] = (
+    "task", "label", "configuration", "controller", "strategy", "preset", "direction",
+    "distance", "orientation", "plane", "radius", "revolutions", "height", "horizon", "factor",
+    "beta", "duration", "status", "fell", "reason", "error", "position_error_m",
+    "angle_error_deg", "solver_time_s", "solves", "solve_time_median_s", "solve_time_p95_s",
+    "solve_time_max_s", "iterations_mean", "deadline_s", "deadline_misses", "real_time_factor",
+    "preplan_time_s", "wall_time_s", "key",
+)  # fmt: skip
+"""The columns every sweep table starts with, in this order (the rest follow sorted)."""
+
+
+class ResultStore:
+    """A sweep folder: ``records/KEY.json`` per run (written atomically), tables beside them.
+
+    Args:
+        root: The folder; created on first write.
+    """
+
+    def __init__(self, root: str | os.PathLike) -> None:
+        self.root = Path(root)
+
+    @property
+    def records_dir(self) -> Path:
+        """Where the per-run records live."""
+        return self.root / RECORDS
+
+    def check_writable(self) -> None:
+        """Create the folder and prove it is writable, before any long work starts.
+
+        Raises:
+            OutputError: The folder cannot be created or written.
+        """
+        try:
+            self.records_dir.mkdir(parents=True, exist_ok=True)
+            probe = self.records_dir / ".write-test"
+            probe.write_bytes(b"")
+            probe.unlink()
+        except OSError as e:
+            raise OutputError(str(self.root), e.strerror or str(e)) from e
+
+    def path(self, spec: RunSpec) -> Path:
+        """The record file of a run."""
+        return self.records_dir / f"{spec.key}.json"
+
+    def has(self, spec: RunSpec) -> bool:
+        """Whether a run has a record."""
+        return self.path(spec).is_file()
+
+    def status(self, spec: RunSpec) -> str | None:
+        """The recorded status of a run (``None``: no record)."""
+        try:
+            return json.loads(self.path(spec).read_text())["status"]
+        except (OSError, ValueError, KeyError):
+            return None
+
+    def pending(self, specs: Iterable[RunSpec], retry_failed: bool = False) -> list[RunSpec]:
+        """The runs still to do: no record yet (or a failed one, with ``retry_failed``)."""
+        out = []
+        for spec in specs:
+            status = self.status(spec)
+            if status is None or (retry_failed and status == "failed"):
+                out.append(spec)
+        return out
+
+    def write(self, record: dict) -> Path:
+        """Store one record atomically (an interrupted write leaves no partial record)."""
+        path = self.records_dir / f"{record['key']}.json"
+        write_atomic(path, json.dumps(record, indent=1, sort_keys=True) + "\n")
+        return path
+
+    def add_command(self, command: str) -> None:
+        """Remember a command that wrote into this folder (once)."""
+        path = self.root / COMMANDS
+        lines = path.read_text().splitlines() if path.is_file() else []
+        if command not in lines:
+            write_atomic(path, "\n".join([*lines, command]) + "\n")
+
+    def commands(self) -> list[str]:
+        """The commands that wrote into this folder, oldest first."""
+        path = self.root / COMMANDS
+        return path.read_text().splitlines() if path.is_file() else []
+
+    def load(self) -> pd.DataFrame:
+        """Every record as one table (rows sorted by their settings, so the table is stable).
+
+        Raises:
+            OutputError: The folder holds no records.
+        """
+        files = sorted(self.records_dir.glob("*.json"))
+        if not files:
+            raise OutputError(str(self.root), f"no run records in {self.records_dir}")
+        frame = pd.DataFrame([json.loads(f.read_text()) for f in files])
+        first = [c for c in FIRST_COLUMNS if c in frame.columns]
+        frame = frame[first + sorted(c for c in frame.columns if c not in first)]
+        order = [c for c in ("task", "controller", "strategy", "preset", "configuration",
+                             "horizon", "factor", "beta", "direction", "distance",
+                             "orientation", "plane", "radius", "revolutions", "key")
+                 if c in frame.columns]  # fmt: skip
+        return frame.sort_values(order, na_position="first", kind="stable").reset_index(drop=True)
+
+    def write_tables(self, frame: pd.DataFrame | None = None) -> list[Path]:
+        """Write ``results.csv`` and ``results.parquet`` from the records."""
+        frame = self.load() if frame is None else frame
+        csv, parquet = self.root / RESULTS_CSV, self.root / RESULTS_PARQUET
+        write_atomic(csv, frame.to_csv(index=False))
+        write_atomic(parquet, frame.to_parquet(index=False))
+        return [csv, parquet]
