@@ -34,8 +34,9 @@ def _numbers(value: str, option: str, kind: type, minimum: float | None = None,
     try:
         items = [kind(v) for v in _split(value, option)]
     except ValueError:
-        raise click.BadParameter(f"{value!r} is not a comma-separated list of "
-                                 f"{kind.__name__}s", param_hint=option) from None  # fmt: skip
+        noun = "integers" if kind is int else "numbers"
+        raise click.BadParameter(f"{value!r} is not a comma-separated list of {noun}",
+                                 param_hint=option) from None  # fmt: skip
     for v in items:
         if v != v or v in (float("inf"), float("-inf")):
             raise click.BadParameter(f"{v} is not a finite number", param_hint=option)
@@ -109,8 +110,25 @@ def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
     }
 
 
+_NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed")  # where, not what
+
+
 def _command_line() -> str:
-    return "pacro " + " ".join(shlex.quote(a) for a in sys.argv[1:])
+    """The command that reproduces this sweep's records: every option not at its default."""
+    ctx = click.get_current_context()
+    words = ["pacro", "sweep", ctx.command.name]
+    for param in ctx.command.params:
+        value = ctx.params.get(param.name)
+        if param.name in _NOT_RESULTS or value is None or value == param.default:
+            continue
+        flag = param.opts[0]
+        if param.multiple:
+            words += [w for v in value for w in (flag, str(v))]
+        elif param.is_flag:
+            words.append(flag)
+        else:
+            words += [flag, str(value)]
+    return " ".join(shlex.quote(w) for w in words)
 
 
 def _run(specs: list, o: dict[str, Any]) -> None:

@@ -145,7 +145,7 @@ class DaskExecutor:
             future = self._client.submit(fn, spec, key=f"pacro-run-{spec.key}", pure=False)
             futures[future] = spec
         try:
-            for future in as_completed(futures):
+            for future in as_completed(list(futures), loop=self._client.loop):
                 spec = futures.pop(future)
                 try:
                     record = future.result()

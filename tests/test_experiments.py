@@ -1,0 +1,248 @@
+"""Experiments: grids, records, executors (local processes, Dask), resume, faults, report."""
+
+import json
+import os
+
+import pandas as pd
+import pytest
+import sweep_fns  # noqa: I001  (tests/ is on sys.path)
+from click.testing import CliRunner
+
+from pacro.cli import main
+from pacro.control import run
+from pacro.exceptions import OutputError, ParameterError, UnknownNameError
+from pacro.experiments import (
+    REPORT_SETPOINTS,
+    LocalExecutor,
+    ResultStore,
+    RunSpec,
+    execute,
+    path_grid,
+    plan_sweep,
+    run_sweep,
+    setpoint_grid,
+    write_report,
+)
+
+DURATION = 0.3  # [s]: short runs; the figures are still the real controller's
+TASKS = (("x", 0.1, -1), ("y", 0.05, 1))
+
+
+def _specs(**kw):
+    return setpoint_grid(controllers=("mpc",), configurations=("rotated",), tasks=TASKS,
+                         horizons=(20,), factors=(4,), duration=DURATION, **kw)  # fmt: skip
+
+
+def _sweep(tmp_path, executor, fn=execute, specs=None):
+    store = ResultStore(tmp_path)
+    plan = plan_sweep(specs or _specs(), store)
+    records = list(run_sweep(plan, store, executor, fn))
+    return store, plan, {r["direction"]: r for r in records}
+
+
+# -- grids ------------------------------------------------------------------------------------
+
+
+def test_report_grids_have_the_reports_sizes():
+    assert len(REPORT_SETPOINTS) == 18
+    exp1 = setpoint_grid()
+    assert len(exp1) == 648 and len({s.key for s in exp1}) == 648
+    assert {s.controller for s in exp1} == {"mpc"} and {s.strategy for s in exp1} == {"fast"}
+    beta = setpoint_grid(controllers=("pmpc",), configurations=("rotated",), horizons=(20,),
+                         factors=(4,), betas=(0.8, 1.0, 1.2, 1.4))  # fmt: skip
+    assert len(beta) == 72
+    # beta scales PMPC's bound only: MPC runs are not repeated per beta
+    assert len(setpoint_grid(betas=(0.8, 1.0))) == 648
+    paths = path_grid()
+    assert len(paths) == 3 * 3 * 4 * 2
+    assert {s.task for s in paths} == {"circle", "spiral", "figure-eight"}
+    assert all(s.height == 0.12 for s in paths if s.task == "spiral")
+    # a list that repeats a value does not repeat the run
+    assert len(setpoint_grid(horizons=(20, 20), factors=(4,), configurations=("rotated",))) == 18
+
+
+def test_run_spec_validates_and_keys_are_stable():
+    a = RunSpec(direction="x", distance=0.1, orientation=-1)
+    assert a.key == RunSpec(direction="x", distance=0.1, orientation=-1).key
+    assert a.key != RunSpec(direction="x", distance=0.1, orientation=1).key
+    assert a.label == "(x, 0.1, -1)"
+    with pytest.raises(UnknownNameError, match="standard, standard-angled"):
+        RunSpec(configuration="upside-down", direction="x", distance=0.1, orientation=-1)
+    with pytest.raises(ParameterError, match="horizon"):
+        RunSpec(horizon=0, direction="x", distance=0.1, orientation=-1)
+    with pytest.raises(ParameterError):
+        RunSpec(direction="x")  # distance and orientation missing
+    with pytest.raises(ParameterError):
+        RunSpec(task="circle", plane="xz", radius=-0.1, revolutions=4)
+
+
+# -- local executor: determinism, resume, faults ------------------------------------------------
+
+
+def test_sweep_run_is_bit_identical_to_a_run_alone_and_resume_skips(tmp_path):
+    store, plan, recs = _sweep(tmp_path, LocalExecutor(2))
+    assert len(plan.pending) == 2 and set(recs) == {"x", "y"}
+    spec = next(s for s in plan.specs if s.direction == "x")
+    alone = run(spec.build_task(), spec.run_config()).summary()
+    for name in ("position_error_m", "angle_error_deg", "iterations_mean", "solves"):
+        assert recs["x"][name] == alone[name], name
+    assert recs["x"]["status"] in ("ok", "fell") and recs["x"]["error"] == ""
+    assert recs["x"]["settings.mpc.horizon"] == 20  # the run's own settings, flattened
+    # resume: nothing left to run; a rerun of one missing record runs only that one
+    assert plan_sweep(plan.specs, store).pending == ()
+    store.path(spec).unlink()
+    assert plan_sweep(plan.specs, store).pending == (spec,)
+    assert not list(tmp_path.glob("records/.*.tmp"))
+
+
+def test_a_raising_run_is_recorded_and_the_others_complete(tmp_path):
+    _, _, recs = _sweep(tmp_path, LocalExecutor(2), sweep_fns.raising)
+    assert recs["y"]["status"] == "failed" and "forced failure" in recs["y"]["error"]
+    assert recs["x"]["status"] in ("ok", "fell") and recs["x"]["position_error_m"] > 0
+
+
+def test_a_dying_worker_is_recorded_and_the_sweep_goes_on(tmp_path):
+    _, _, recs = _sweep(tmp_path, LocalExecutor(1), sweep_fns.segfaulting)
+    assert recs["y"]["status"] == "failed"
+    assert "worker process died" in recs["y"]["error"] and "-11" in recs["y"]["error"]
+    assert recs["x"]["status"] in ("ok", "fell")
+    store = ResultStore(tmp_path)
+    assert len(plan_sweep(_specs(), store).pending) == 0
+    assert len(plan_sweep(_specs(), store, retry_failed=True).pending) == 1
+
+
+def test_execute_records_a_run_that_raises():
+    spec = RunSpec(task="circle", plane="xz", radius=5.0, revolutions=4, duration=DURATION)
+    record = execute(spec)  # a 5 m circle: the preplan cannot follow it, or the run falls
+    assert record["status"] in ("ok", "fell", "failed")
+    assert record["key"] == spec.key and record["task"] == "circle"
+
+
+# -- Dask ---------------------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    dask = pytest.importorskip("dask")
+    distributed = pytest.importorskip("distributed")
+    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
+        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
+                                      host="127.0.0.1", dashboard_address=None) as c:  # fmt: skip
+            yield c
+
+
+def test_dask_cluster_matches_local_results(tmp_path, cluster):
+    from pacro.experiments import DaskExecutor
+
+    executor = DaskExecutor(cluster.scheduler_address)
+    try:
+        _, _, on_dask = _sweep(tmp_path / "dask", executor)
+    finally:
+        executor.close()
+    _, _, local = _sweep(tmp_path / "local", LocalExecutor(2))
+    for d in ("x", "y"):
+        for name in ("status", "position_error_m", "angle_error_deg", "solves"):
+            assert on_dask[d][name] == local[d][name], (d, name)
+
+
+def test_dask_survives_a_killed_worker(tmp_path, cluster):
+    from pacro.experiments import DaskExecutor
+
+    executor = DaskExecutor(cluster.scheduler_address)
+    try:
+        _, _, recs = _sweep(tmp_path, executor, sweep_fns.segfaulting)
+    finally:
+        executor.close()
+    assert recs["y"]["status"] == "failed" and "worker died" in recs["y"]["error"]
+    assert recs["x"]["status"] in ("ok", "fell")
+
+
+def test_unreachable_scheduler_is_a_one_line_input_error(tmp_path):
+    result = CliRunner().invoke(main, ["sweep", "setpoints", "--config", "rotated", "--task",
+                                       "x,0.1,-1", "--horizon", "20", "--factor", "4",
+                                       "--out", str(tmp_path / "o"), "--scheduler",
+                                       "tcp://127.0.0.1:9"])  # fmt: skip
+    assert result.exit_code == 2, result.output
+    assert "scheduler" in result.output and "Traceback" not in result.output
+
+
+# -- report and CLI -----------------------------------------------------------------------------
+
+
+def test_cli_sweep_writes_tables_report_and_resumes(tmp_path):
+    out = tmp_path / "sweep"
+    args = ["sweep", "setpoints", "--controller", "mpc,pmpc", "--config", "rotated",
+            "--task", "x,0.1,-1", "--horizon", "20", "--factor", "4", "--duration",
+            str(DURATION), "--workers", "2", "--no-progress", "--out", str(out)]  # fmt: skip
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    frame = pd.read_parquet(out / "results.parquet")
+    assert len(frame) == 2 and set(frame["controller"]) == {"mpc", "pmpc"}
+    for column in ("task", "configuration", "controller", "strategy", "preset", "direction",
+                   "distance", "orientation", "plane", "horizon", "factor", "beta",
+                   "position_error_m", "angle_error_deg", "fell", "status", "error",
+                   "solver_time_s", "deadline_misses", "real_time_factor", "wall_time_s",
+                   "solve_time_p95_s", "iterations_mean"):  # fmt: skip
+        assert column in frame.columns, column
+    csv = pd.read_csv(out / "results.csv")
+    assert list(csv["key"]) == list(frame["key"])
+    report = (out / "report.md").read_text()
+    assert "## Falls per cell" in report and "pacro sweep setpoints" in report
+    assert (out / "figures" / "setpoint_mpc_fast_default_beta1.png").stat().st_size > 1000
+    again = CliRunner().invoke(main, args)
+    assert again.exit_code == 0 and "2 already recorded, 0 to run" in again.output
+    # the report rebuilds from the records alone
+    (out / "report.md").unlink()
+    assert CliRunner().invoke(main, ["sweep", "report", str(out)]).exit_code == 0
+    assert (out / "report.md").read_text() == report
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--config", "rotated,upside-down"], "upside-down"),
+        (["--task", "w,0.1,-1"], "DIRECTION,DISTANCE,ORIENTATION"),
+        (["--horizon", "20,x"], "integers"),
+        (["--beta", "0"], "must be > 0"),
+        (["--strategy", "slow"], "fast, baseline"),
+        (["--workers", "2", "--scheduler", "tcp://127.0.0.1:9"], "not both"),
+    ],
+)
+def test_cli_sweep_bad_input_exits_2_before_any_run(tmp_path, args, message):
+    out = tmp_path / "o"
+    result = CliRunner().invoke(main, ["sweep", "setpoints", "--out", str(out), *args])
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert not (out / "records").exists() or not list((out / "records").iterdir())
+
+
+def test_cli_sweep_unwritable_out_and_empty_report(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = CliRunner().invoke(main, ["sweep", "setpoints", "--config", "rotated", "--task",
+                                       "x,0.1,-1", "--out", str(blocker / "sub")])  # fmt: skip
+    assert result.exit_code == 2 and "error:" in result.output
+    empty = CliRunner().invoke(main, ["sweep", "report", str(tmp_path / "nothing")])
+    assert empty.exit_code == 2 and "no run records" in empty.output
+    with pytest.raises(OutputError):
+        ResultStore(tmp_path / "nothing").load()
+
+
+def test_report_marks_falls_and_counts_them(tmp_path):
+    store = ResultStore(tmp_path)
+    store.check_writable()
+    specs = _specs()
+    for spec, fell in zip(specs, (False, True), strict=True):
+        store.write({**spec.grid_keys(), "key": spec.key, "label": spec.label,
+                     "status": "fell" if fell else "ok", "error": "", "fell": fell,
+                     "position_error_m": 1e-3, "angle_error_deg": 0.1, "solver_time_s": 0.5,
+                     "deadline_misses": 0, "wall_time_s": 1.0})  # fmt: skip
+    write_report(store)
+    text = (tmp_path / "report.md").read_text()
+    assert "2 runs: 1 ok, 1 fell, 0 failed." in text
+    row = next(line for line in text.splitlines() if line.startswith("| rotated") and
+               "0.001" in line)  # fmt: skip
+    cells = [c.strip() for c in row.strip("|").split("|")]
+    assert cells[3:6] == ["2", "1", "0"]  # runs, falls, failed
+    assert json.loads(store.path(specs[0]).read_text())["status"] == "ok"
+    assert os.path.getsize(tmp_path / "results.parquet") > 0
