@@ -83,9 +83,9 @@ def heatmap_png(frame: pd.DataFrame, title: str) -> bytes:
                                                         if c not in report_order]  # fmt: skip
     horizons = sorted({h for h, _ in cells})
     factors = sorted({f for _, f in cells})
-    fig, axes = plt.subplots(len(horizons), len(factors), squeeze=False,
-                             figsize=(1.0 + 0.42 * len(cols) * len(factors),
-                                      0.8 + 0.55 * len(rows) * len(horizons) + 0.9))  # fmt: skip
+    fig, axes = plt.subplots(len(horizons), len(factors), squeeze=False, layout="constrained",
+                             figsize=(2.5 + 0.3 * len(cols) * len(factors),
+                                      1.6 + (0.3 * len(rows) + 0.4) * len(horizons)))  # fmt: skip
     image = None
     for i, h in enumerate(horizons):
         for j, f in enumerate(factors):
@@ -103,9 +103,11 @@ def heatmap_png(frame: pd.DataFrame, title: str) -> bytes:
                               aspect="auto")  # fmt: skip
             ax.set_title(f"H = {h}, f = {f}", fontsize=9)
             ax.set_yticks(range(len(rows)), rows if j == 0 else [""] * len(rows), fontsize=8)
-            ax.set_xticks(range(len(cols)), cols, rotation=90, fontsize=7)
+            bottom = i == len(horizons) - 1
+            ax.set_xticks(range(len(cols)), cols if bottom else [""] * len(cols), rotation=90,
+                          fontsize=7)  # fmt: skip
     fig.suptitle(f"{title}: log10 position error [m]; x fell, ! failed", fontsize=10)
-    fig.colorbar(image, ax=axes, shrink=0.8)
+    fig.colorbar(image, ax=axes, shrink=0.8, pad=0.01)
     buffer = io.BytesIO()
     fig.savefig(buffer, format="png", dpi=90)
     plt.close(fig)
