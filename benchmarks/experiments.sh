@@ -14,8 +14,8 @@ declare -A SWEEPS=(
   [exp1_mpc_fast_report]="setpoints --controller mpc --strategy fast --preset report --out $R/exp1_mpc_fast_report"
   [exp1_pmpc_baseline_default]="setpoints --controller pmpc --strategy baseline --preset default --out $R/exp1_pmpc_baseline_default"
 )
-ORDER=(exp1_mpc_fast_default exp1_mpc_baseline_default exp1_pmpc_fast_default paths beta_pmpc
-       exp1_mpc_fast_report exp1_pmpc_baseline_default)
+ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default paths beta_pmpc exp1_mpc_fast_report
+       exp1_mpc_baseline_default exp1_pmpc_baseline_default)
 for name in "${@:-${ORDER[@]}}"; do
   echo "== $name: pacro sweep ${SWEEPS[$name]}" >&2
   # shellcheck disable=SC2086

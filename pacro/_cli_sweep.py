@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import shlex
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from pathlib import Path
@@ -131,6 +132,10 @@ def _command_line() -> str:
     return " ".join(shlex.quote(w) for w in words)
 
 
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
 def _run(specs: list, o: dict[str, Any]) -> None:
     from tqdm import tqdm
 
@@ -153,6 +158,7 @@ def _run(specs: list, o: dict[str, Any]) -> None:
                f"{len(plan.pending)} to run on {where}", err=True)  # fmt: skip
     store.add_command(_command_line())
     counts = dict.fromkeys(("ok", "fell", "failed"), 0)
+    signal.signal(signal.SIGTERM, _interrupt)  # a batch system's stop: like Ctrl-C
     try:
         with tqdm(total=len(plan.pending), disable=not o["progress"], file=sys.stderr,
                   unit="run", dynamic_ncols=True) as bar:  # fmt: skip
@@ -234,6 +240,18 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
         **_common_lists(o),
     )
     _run(specs, o)
+
+
+@sweep.command("claims")
+@click.argument("root", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--out", "out_file", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="Page to write [default: ROOT/README.md].")
+@_handle_errors
+def sweep_claims(root: Path, out_file: Path | None) -> None:
+    """Check the report's claims on every sweep folder below ROOT; write a Markdown page."""
+    from .experiments.claims import write_claims
+
+    click.echo(f"wrote {write_claims(root, out_file)}")
 
 
 @sweep.command("report")

@@ -1,5 +1,6 @@
 """Experiments: grids of closed-loop runs, executors (local pool, Dask), result store, report."""
 
+from .claims import Claim, check_claims, load_all, write_claims
 from .executors import DaskExecutor, Executor, LocalExecutor, available_cores
 from .grid import (
     PATH_SHAPES,
@@ -31,6 +32,10 @@ __all__ = [
     "ResultStore",
     "RunSpec",
     "SweepPlan",
+    "Claim",
+    "check_claims",
+    "load_all",
+    "write_claims",
     "available_cores",
     "cell_table",
     "execute",
