@@ -162,3 +162,17 @@ class SchedulerError(InputError):
         self.address = address
         self.problem = problem
         super().__init__(f"Dask scheduler {address}: {problem}")
+
+
+class RunFailedError(PacroError):
+    """A run that a benchmark needs raised or lost its process.
+
+    Attributes:
+        run: The run's name.
+        error: The recorded error.
+    """
+
+    def __init__(self, run: str, error: str) -> None:
+        self.run = run
+        self.error = error
+        super().__init__(f"run {run} failed: {error}")

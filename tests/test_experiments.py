@@ -246,3 +246,48 @@ def test_report_marks_falls_and_counts_them(tmp_path):
     assert cells[3:6] == ["2", "1", "0"]  # runs, falls, failed
     assert json.loads(store.path(specs[0]).read_text())["status"] == "ok"
     assert os.path.getsize(tmp_path / "results.parquet") > 0
+
+
+def _fake(store, spec, status, error_m):
+    store.write({**spec.grid_keys(), "key": spec.key, "label": spec.label, "status": status,
+                 "error": "", "fell": status == "fell", "position_error_m": error_m,
+                 "angle_error_deg": 0.1, "solver_time_s": 0.5, "deadline_misses": 0,
+                 "wall_time_s": 1.0})  # fmt: skip
+
+
+def test_claims_are_judged_on_complete_grids_only(tmp_path):
+    from pacro.experiments import check_claims, load_all
+
+    store = ResultStore(tmp_path / "exp1")
+    store.check_writable()
+    for spec in setpoint_grid():  # synthetic records: f = 4 never falls, standard always does
+        fell = spec.configuration == "standard" or (spec.factor == 1 and spec.direction == "x")
+        _fake(store, spec, "fell" if fell else "ok", 1e-3 / spec.factor)
+    partial = ResultStore(tmp_path / "baseline")
+    partial.check_writable()
+    for spec in setpoint_grid(strategies=("baseline",))[:10]:
+        _fake(partial, spec, "ok", 1e-3)
+    claims = {c.title: c for c in check_claims(load_all(tmp_path))}
+    factor = claims["Factor 4 does not degrade the results"]
+    assert "MPC fast, default preset (648 runs): holds" in factor.verdict
+    assert "MPC baseline, default preset: incomplete (10 of 648 runs), not judged" in factor.verdict
+    poor = claims["The standard configuration is poor (near a singularity)"].verdict
+    assert "MPC fast, default preset (648 runs): holds" in poor  # nothing balanced: worst error
+    assert claims["beta < 1 is unstable, beta > 1 brings no gain"].verdict == "not measured"
+    result = CliRunner().invoke(main, ["sweep", "claims", str(tmp_path)])
+    assert result.exit_code == 0, result.output
+    assert "## 1. Factor 4 does not degrade the results" in (tmp_path / "README.md").read_text()
+
+
+def test_cli_sweep_paths_runs_a_short_circle(tmp_path):
+    out = tmp_path / "paths"
+    result = CliRunner().invoke(main, ["sweep", "paths", "--shape", "circle", "--plane", "xz",
+                                       "--controller", "mpc", "--config", "rotated",
+                                       "--duration", str(DURATION), "--no-progress", "--out",
+                                       str(out)])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    frame = pd.read_csv(out / "results.csv")
+    assert list(frame["task"]) == ["circle"] and list(frame["revolutions"]) == [4]
+    assert "## Paths" in (out / "report.md").read_text()
+    bad = CliRunner().invoke(main, ["sweep", "paths", "--shape", "square", "--out", str(out)])
+    assert bad.exit_code == 2 and "circle, spiral, figure-eight" in bad.output

@@ -7,6 +7,7 @@ position error of the runs that balanced; medians, because a few near-falls domi
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -115,7 +116,7 @@ def _ranking(part: pd.DataFrame, factors: tuple[int, ...]) -> pd.DataFrame:
 
 def _standard_poor(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     t = _summary(part, ["configuration"]).set_index("configuration")
-    worst_err = t["median_error_m"].idxmax()
+    worst_err = t["median_error_m"].fillna(math.inf).idxmax()  # none balanced: the worst
     most_falls = t["falls"].idxmax()
     hits = [worst_err == "standard", most_falls == "standard"]
     verdict = "holds" if all(hits) else "partly" if any(hits) else "does not hold"
@@ -157,8 +158,9 @@ def _horizon(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
 def _directions(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     t = _summary(part, ["configuration", "direction"])
     piv = t.pivot(index="configuration", columns="direction", values="median_error_m")
-    spread = (piv.max(axis=1) / piv.min(axis=1)).rename("max/min median error")
-    best = piv.idxmin(axis=1).rename("best direction")
+    filled = piv.fillna(math.inf)  # a direction where nothing balanced is the worst
+    spread = (filled.max(axis=1) / filled.min(axis=1)).rename("max/min median error")
+    best = filled.idxmin(axis=1).rename("best direction")
     out = pd.concat([piv, best, spread], axis=1).reset_index()
     verdict = "holds" if (spread >= 2).all() else "partly" if (spread >= 2).any() else \
         "does not hold"  # fmt: skip

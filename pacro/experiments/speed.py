@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-import os
 from collections.abc import Callable, Iterable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
-from ..control import CircleTask, MpcSettings, RunConfig, SetpointTask, SpiralTask, run
+from ..exceptions import RunFailedError
+from .executors import LocalExecutor
+from .grid import RunSpec
+from .record import execute
 
 SPEED_KEYS = (
     "task", "strategy", "horizon", "factor", "solve_time_median_s", "solve_time_p95_s",
@@ -15,12 +16,14 @@ SPEED_KEYS = (
     "real_time_factor", "position_error_m", "angle_error_deg", "fell",
 )  # fmt: skip
 
-TASKS = {
-    "pmpc-setpoint": (SetpointTask("x", 0.1, -1), "pmpc"),
-    "mpc-setpoint": (SetpointTask("x", 0.1, -1), "mpc"),
-    "pmpc-circle": (CircleTask(), "pmpc"),
-    "pmpc-spiral": (SpiralTask(), "pmpc"),
-}
+TASKS = {  # benchmark task -> (run spec fields); H, f and strategy come from the case
+    "pmpc-setpoint": {"controller": "pmpc", "direction": "x", "distance": 0.1, "orientation": -1},
+    "mpc-setpoint": {"controller": "mpc", "direction": "x", "distance": 0.1, "orientation": -1},
+    "pmpc-circle": {"controller": "pmpc", "task": "circle", "plane": "xz", "radius": 0.1,
+                    "revolutions": 4},
+    "pmpc-spiral": {"controller": "pmpc", "task": "spiral", "plane": "xy", "radius": 0.1,
+                    "revolutions": 2, "height": 0.12},
+}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -41,30 +44,20 @@ class SpeedCase:
     factor: int
     duration: float = 6.0  # [s]
 
+    def spec(self) -> RunSpec:
+        """The sweep run of this case (rotated configuration, default preset)."""
+        return RunSpec(strategy=self.strategy, horizon=self.horizon, factor=self.factor,
+                       duration=self.duration, **TASKS[self.task])  # fmt: skip
 
-def run_case(case: SpeedCase) -> dict:
-    """Run one case and return its row (every key of :data:`SPEED_KEYS` and a few more)."""
-    task, controller = TASKS[case.task]
-    config = RunConfig(controller=controller, duration=case.duration,
-                       mpc=MpcSettings(horizon=case.horizon, factor=case.factor,
-                                       strategy=case.strategy))  # fmt: skip
-    result = run(task, config)
-    summary = result.summary()
+
+def _row(case: SpeedCase, record: dict) -> dict:
+    if record["status"] == "failed":
+        raise RunFailedError(case.task, record["error"])
     row = {"task": case.task, "strategy": case.strategy, "horizon": case.horizon,
            "factor": case.factor}  # fmt: skip
-    row.update({k: summary[k] for k in SPEED_KEYS if k not in row})
-    row["deadline_s"] = summary["deadline_s"]
-    row["solves"] = summary["solves"]
-    row["preplan_time_s"] = summary["preplan_time_s"]
-    row["reason"] = summary["reason"]
+    for k in (*SPEED_KEYS, "deadline_s", "solves", "preplan_time_s", "reason"):
+        row.setdefault(k, record[k])
     return row
-
-
-def _pinned(case: SpeedCase) -> dict:
-    # One core per run: timing figures are single-core figures.
-    cores = sorted(os.sched_getaffinity(0))
-    os.sched_setaffinity(0, {cores[os.getpid() % len(cores)]})
-    return run_case(case)
 
 
 def speed_cases(
@@ -85,23 +78,21 @@ def speed_cases(
 def run_speed_benchmark(
     cases: list[SpeedCase], workers: int = 1, progress: Callable[[dict], None] | None = None
 ) -> list[dict]:
-    """Run every case (``workers`` processes, each pinned to one core) and add speed-ups.
+    """Run every case (``workers`` processes, each run pinned to one core) and add speed-ups.
 
     Each row gains ``speedup_vs_baseline``: the baseline's total solver time over this row's,
     for the same task, H and f (``None`` where there is no baseline row).
+
+    Raises:
+        RunFailedError: A run raised or its process died (a benchmark needs every row).
     """
-    rows: list[dict] = []
-    if workers <= 1:
-        for case in cases:
-            rows.append(run_case(case))
-            if progress:
-                progress(rows[-1])
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for row in pool.map(_pinned, cases):
-                rows.append(row)
-                if progress:
-                    progress(row)
+    by_key = {c.spec().key: c for c in cases}
+    done: dict[str, dict] = {}
+    for spec, record in LocalExecutor(workers).map(execute, [c.spec() for c in cases]):
+        done[spec.key] = _row(by_key[spec.key], record)
+        if progress:
+            progress(done[spec.key])
+    rows = [done[c.spec().key] for c in cases]
     base = {(r["task"], r["horizon"], r["factor"]): r for r in rows if r["strategy"] == "baseline"}
     for r in rows:
         b = base.get((r["task"], r["horizon"], r["factor"]))
