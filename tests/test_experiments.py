@@ -157,6 +157,21 @@ def test_dask_survives_a_killed_worker(tmp_path, cluster):
     assert recs["x"]["status"] in ("ok", "fell")
 
 
+def test_cli_sweep_on_a_scheduler_writes_the_same_table(tmp_path, cluster):
+    args = ["sweep", "setpoints", "--controller", "mpc", "--config", "rotated", "--task",
+            "x,0.1,-1", "--horizon", "20", "--factor", "4", "--duration", str(DURATION),
+            "--no-progress"]  # fmt: skip
+    on_dask = CliRunner().invoke(main, [*args, "--scheduler", cluster.scheduler_address,
+                                        "--out", str(tmp_path / "d")])  # fmt: skip
+    assert on_dask.exit_code == 0, on_dask.output
+    local = CliRunner().invoke(main, [*args, "--out", str(tmp_path / "l")])
+    assert local.exit_code == 0, local.output
+    columns = ["key", "status", "position_error_m", "angle_error_deg", "solves"]
+    d = pd.read_parquet(tmp_path / "d" / "results.parquet")[columns]
+    loc = pd.read_parquet(tmp_path / "l" / "results.parquet")[columns]
+    pd.testing.assert_frame_equal(d, loc)
+
+
 def test_unreachable_scheduler_is_a_one_line_input_error(tmp_path):
     result = CliRunner().invoke(main, ["sweep", "setpoints", "--config", "rotated", "--task",
                                        "x,0.1,-1", "--horizon", "20", "--factor", "4",
