@@ -6,7 +6,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["write_atomic"]
+__all__ = ["check_writable_dir", "check_writable_file", "write_atomic"]
 
 
 def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
@@ -26,3 +26,50 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def check_writable_dir(path: str | os.PathLike) -> None:
+    """Prove that files can be written into ``path``, before long work starts.
+
+    Missing folders are created for the test and removed again, so a check leaves nothing.
+
+    Raises:
+        OutputError: It cannot be created or written; the message says why.
+    """
+    from .exceptions import OutputError
+
+    path = Path(path).absolute()
+    missing = []
+    for parent in (path, *path.parents):
+        if parent.exists():
+            break
+        missing.append(parent)
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=path, prefix=".pacro-write-test.")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as e:
+        raise OutputError(str(path), f"cannot write here ({e.strerror or e})") from e
+    finally:
+        for folder in missing:  # deepest first
+            try:
+                folder.rmdir()
+            except OSError:
+                pass
+
+
+def check_writable_file(path: str | os.PathLike) -> None:
+    """Prove that ``path`` can be written (its folder exists or can be made, and is writable).
+
+    Raises:
+        OutputError: It cannot be written; the message says why.
+    """
+    from .exceptions import OutputError
+
+    path = Path(path)
+    if path.is_dir():
+        raise OutputError(str(path), "is a directory, not a file")
+    if path.exists() and not os.access(path, os.W_OK):
+        raise OutputError(str(path), "cannot write here (permission denied)")
+    check_writable_dir(path.parent if str(path.parent) else Path("."))

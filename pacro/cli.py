@@ -116,6 +116,14 @@ def _print_report(report) -> None:
         )
         if r.group == "rollout":
             click.echo(f"      {r.detail}")
+    for line in report.matching:
+        click.echo(f"  matched {line}")
+    if report.discrepancies:
+        click.echo(f"  {len(report.discrepancies)} static difference(s), in chain order:")
+        for d in report.discrepancies:
+            seen = {True: "the dynamics see it", False: "the dynamics of this chain do not see "
+                    "it (a wrong file all the same)", None: "not in the free dynamics"}
+            click.echo(f"    {d.description}  [{seen[d.observable]}]")  # fmt: skip
     if report.diagnosis:
         click.echo(f"  diagnosis: {report.diagnosis}")
     for note in report.notes:
@@ -153,6 +161,8 @@ def _print_report(report) -> None:
 )
 @click.option("--atol", type=click.FloatRange(min=0), default=1e-9, show_default=True)
 @click.option("--rtol", type=click.FloatRange(min=0), default=1e-9, show_default=True)
+@click.option("--strict", is_flag=True,
+              help="Ignore the precision the files print (6 digits allow rounding).")
 @click.option(
     "--json",
     "json_path",
@@ -170,6 +180,7 @@ def validate_models(
     rollout_time: float,
     atol: float,
     rtol: float,
+    strict: bool,
     json_path: Path | None,
 ) -> None:
     """Prove that a URDF and an MJCF describe the same robot (default: every built-in model).
@@ -178,7 +189,7 @@ def validate_models(
     """
     import json
 
-    from ._io import write_atomic
+    from ._io import check_writable_file, write_atomic
     from .validate import (
         Tolerances,
         ValidationSettings,
@@ -189,11 +200,14 @@ def validate_models(
 
     if (urdf is None) != (mjcf is None):
         raise click.UsageError("--urdf and --mjcf go together")
+    if json_path is not None:
+        check_writable_file(json_path)
     settings = ValidationSettings(
         samples=samples,
         seed=seed,
         rollout_time=rollout_time,
         tolerances=Tolerances(atol=atol, rtol=rtol),
+        strict=strict,
     )
     if urdf is None:
         if frames or joints:
@@ -272,8 +286,11 @@ def _execute(
     out_dir: Path | None,
     no_plots: bool,
 ) -> None:
+    from ._io import check_writable_dir
     from .control import MpcSettings, RunConfig, run, save_run
 
+    if out_dir is not None:
+        check_writable_dir(out_dir)
     config = RunConfig(
         configuration=configuration,
         preset=preset,

@@ -78,6 +78,7 @@ class JointMatchError(InputError):
         only_first: Joint names found only in the first description.
         only_second: Joint names found only in the second description.
         type_mismatch: Joint names whose types differ, with both types.
+        ambiguous: Joints with several equally good candidates, each with its candidates.
     """
 
     def __init__(
@@ -85,11 +86,15 @@ class JointMatchError(InputError):
         only_first: Iterable[str],
         only_second: Iterable[str],
         type_mismatch: Iterable[str] = (),
+        ambiguous: Iterable[str] = (),
     ) -> None:
         self.only_first = tuple(only_first)
         self.only_second = tuple(only_second)
         self.type_mismatch = tuple(type_mismatch)
+        self.ambiguous = tuple(ambiguous)
         parts = []
+        if self.ambiguous:
+            parts.append(f"ambiguous: {'; '.join(self.ambiguous)} (give --joint URDF=MJCF)")
         if self.only_first:
             parts.append(f"only in URDF: {', '.join(self.only_first)}")
         if self.only_second:
@@ -176,3 +181,22 @@ class RunFailedError(PacroError):
         self.run = run
         self.error = error
         super().__init__(f"run {run} failed: {error}")
+
+
+class UnreachableTargetError(InputError):
+    """A task asks the tip to go where the arm cannot reach.
+
+    Attributes:
+        distance: Largest distance of a target from the first joint [m].
+        reach: The arm's reach from its first joint to the pendulum tip [m].
+        time: When the task asks for that point [s].
+    """
+
+    def __init__(self, distance: float, reach: float, time: float) -> None:
+        self.distance = distance
+        self.reach = reach
+        self.time = time
+        super().__init__(
+            f"target out of reach: at t = {time:.3f} s the task puts the tip {distance:.3f} m "
+            f"from the first joint, and the arm with its pendulum reaches {reach:.3f} m"
+        )

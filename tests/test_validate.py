@@ -2,6 +2,7 @@
 
 import json
 import re
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -13,7 +14,6 @@ from pacro.models import generate, preset_params
 from pacro.validate import (
     BUILTIN_FRAMES,
     ModelPair,
-    Tolerances,
     ValidationSettings,
     mjcf_from_urdf,
     validate_builtin,
@@ -61,7 +61,7 @@ def _perturb(pattern: str, repl: str, text: str = FILES.mjcf) -> str:
 def test_detects_one_percent_mass_change():
     report = _validate_mjcf(_perturb(r'mass="1.06513649"', 'mass="1.0757878549"'))
     assert not report.passed
-    assert report.diagnosis.startswith("body forearm_link: mass 1.06513649 vs 1.075787855 kg")
+    assert report.diagnosis.startswith("body forearm_link: mass 1.06514 vs 1.07579 kg")
     assert not report.result("mass matrix").passed
 
 
@@ -77,7 +77,7 @@ def test_detects_inertia_about_the_link_origin():
     mjcf = _perturb(r'fullinertia="0.13488033 [^"]*"', f'fullinertia="{report_l1}"')
     report = _validate_mjcf(mjcf)
     assert not report.passed
-    assert report.diagnosis.startswith("body shoulder_yaw_link: inertia about the COM differs")
+    assert report.diagnosis.startswith("body shoulder_yaw_link: inertia about the COM")
 
 
 def test_detects_flipped_axis():
@@ -126,14 +126,41 @@ def test_detects_missing_frame():
 
 
 def test_unmatched_joints_list_both_sides():
-    mjcf = FILES.mjcf.replace('name="elbow"', 'name="elbow_joint"').replace(
-        'joint="elbow"', 'joint="elbow_joint"'
-    )
+    # a hinge with another type, name and axis cannot be matched by any step
+    mjcf = re.sub(r'<joint name="elbow"([^>]*)axis="[^"]*"', r'<joint name="knee"\1axis="1 1 0"',
+                  FILES.mjcf, count=1).replace('joint="elbow"', 'joint="knee"')  # fmt: skip
+    assert mjcf != FILES.mjcf
     with pytest.raises(JointMatchError) as info:
         ModelPair.load(FILES.urdf, mjcf, is_text=True)
-    assert info.value.only_first == ("elbow",)
-    assert info.value.only_second == ("elbow_joint",)
-    pair = ModelPair.load(FILES.urdf, mjcf, is_text=True, joint_map={"elbow": "elbow_joint"})
+    assert "elbow" in info.value.only_first and "knee" in info.value.only_second
+    pair = ModelPair.load(FILES.urdf, mjcf, is_text=True, joint_map={"elbow": "knee"})
+    assert not validate_pair(pair, FAST).passed  # matched as asked; the axis differs
+
+
+def test_names_that_differ_are_matched_and_the_mapping_said():
+    # a lab's pair: prefixed one way in the URDF, another way (and inconsistently) in the MJCF
+    urdf, mjcf = FILES.urdf, FILES.mjcf
+    for i, name in enumerate(("shoulder_yaw", "shoulder_pitch", "shoulder_roll", "elbow",
+                              "pendulum_x", "pendulum_y")):  # fmt: skip
+        urdf = re.sub(rf'<joint name="{name}"', f'<joint name="wam_{name}_joint"', urdf)
+        mj_name = f"WAM/{name.title().replace('_', '')}" if i % 2 else f"wam-{name}"
+        mjcf = mjcf.replace(f'name="{name}"', f'name="{mj_name}"').replace(
+            f'joint="{name}"', f'joint="{mj_name}"')
+    pair = ModelPair.load(urdf, mjcf, is_text=True, frames=BUILTIN_FRAMES)
+    assert [j.mj_name for j in pair.joints][:2] == ["wam-shoulder_yaw", "WAM/ShoulderPitch"]
+    assert any("normalised name" in note for note in pair.matching)
+    assert validate_pair(pair, FAST).passed
+
+
+def test_names_that_say_nothing_are_matched_by_tree_position():
+    mjcf = FILES.mjcf
+    for i, name in enumerate(("shoulder_yaw", "shoulder_pitch", "shoulder_roll", "elbow",
+                              "pendulum_x", "pendulum_y")):  # fmt: skip
+        mjcf = mjcf.replace(f'name="{name}"', f'name="q{7 * i + 3}"').replace(
+            f'joint="{name}"', f'joint="q{7 * i + 3}"')
+    pair = ModelPair.load(FILES.urdf, mjcf, is_text=True, frames=BUILTIN_FRAMES)
+    assert [j.mj_name for j in pair.joints] == ["q3", "q10", "q17", "q24", "q31", "q38"]
+    assert any("tree position" in note for note in pair.matching)
     assert validate_pair(pair, FAST).passed
 
 
@@ -143,27 +170,95 @@ def test_same_seed_same_numbers():
     assert [r.max_error for r in a.results] == [r.max_error for r in b.results]
 
 
-@pytest.mark.parametrize(
-    "urdf",
-    [
-        "ur_description/urdf/ur5_robot.urdf",
-        "double_pendulum_description/urdf/double_pendulum_continuous.urdf",  # continuous joints
-        "z1_description/urdf/z1.urdf",  # joint friction
-    ],
-)
-def test_third_party_robots_through_mujocos_importer(urdf, tmp_path):
+THIRD_PARTY = [
+    "ur_description/urdf/ur5_robot.urdf",
+    "double_pendulum_description/urdf/double_pendulum_continuous.urdf",  # continuous joints
+    "z1_description/urdf/z1.urdf",  # joint friction
+    "panda_description/urdf/panda.urdf",  # mimic fingers: an equality constraint
+]
+
+
+@pytest.mark.parametrize("urdf", THIRD_PARTY)
+def test_third_party_robots_pass_at_their_printed_precision(urdf, tmp_path):
     path = ROBOTS / urdf
     mjcf = tmp_path / "robot.xml"
     mjcf.write_text(mjcf_from_urdf(path))
-    # MuJoCo's XML writer keeps 6 significant digits: a strict check reports exactly that ...
-    strict = validate_files(str(path), str(mjcf), settings=FAST)
-    assert any("6 significant digits" in note for note in strict.notes)
-    # ... and with a tolerance at that level the pair passes.
-    loose = ValidationSettings(
-        samples=200, seed=1, rollout_time=0.6, tolerances=Tolerances(atol=1e-9, rtol=1e-5)
-    )
-    report = validate_files(str(path), str(mjcf), settings=loose)
+    report = validate_files(str(path), str(mjcf), settings=FAST)
     assert report.passed, report.diagnosis
+    assert any("MJCF 6 significant digits" in note for note in report.notes)
+    # strict: the same pair fails on rounding, and says where, readably
+    strict = validate_files(str(path), str(mjcf), settings=replace(FAST, strict=True))
+    assert not strict.passed
+    if strict.discrepancies:
+        a, b = strict.discrepancies[0].description.split(" vs ")[:2]
+        assert a.split()[-1] != b.split()[0]  # the printed values show the difference
+    # ... and a 1 % mass error still fails, naming the body
+    body = re.search(r'<body name="([^"]+)"[^>]*>\s*<inertial[^>]*mass="([^"]+)"[^>]*/>\s*<joint',
+                     mjcf.read_text())  # a moving body  # fmt: skip
+    heavy = mjcf.read_text().replace(f'mass="{body[2]}"', f'mass="{float(body[2]) * 1.01:g}"', 1)
+    mjcf.write_text(heavy)
+    wrong = validate_files(str(path), str(mjcf), settings=FAST)
+    assert not wrong.passed and wrong.diagnosis.startswith(f"body {body[1]}: mass")
+
+
+Z1 = ROBOTS / "z1_description/urdf/z1.urdf"
+
+
+def _z1(tmp_path, mjcf_edit=None, urdf_edit=None):
+    mjcf_text = mjcf_from_urdf(Z1)
+    urdf_text = Z1.read_text()
+    if mjcf_edit:
+        mjcf_text = _perturb(*mjcf_edit, mjcf_text)
+    if urdf_edit:
+        urdf_text = _perturb(*urdf_edit, urdf_text)
+    (tmp_path / "z1.urdf").write_text(urdf_text)
+    (tmp_path / "z1.xml").write_text(mjcf_text)
+    return validate_files(str(tmp_path / "z1.urdf"), str(tmp_path / "z1.xml"), settings=FAST)
+
+
+@pytest.mark.parametrize(
+    ("mjcf_edit", "urdf_edit", "diagnosis"),
+    [
+        ((r'mass="1.19132"', 'mass="1.20323"'), None, "body link02: mass 1.19132 vs 1.20323"),
+        ((r'pos="-0.110126 ', 'pos="-0.109126 '), None, "body link02: COM"),
+        ((r'pos="-0.35 0 0"', 'pos="-0.3505 0 0"'), None, "joint joint3: anchor"),
+        ((r'(<body name="link03"[^>]*>\s*<inertial[^>]*/>\s*<joint[^>]*axis=")0 1 0',
+          r"\g<1>0 -1 0"), None, "joint joint3: axis"),
+        (None, (r'ixy="0.00062358" ixz="5.13e-06"', 'ixy="5.13e-06" ixz="0.00062358"'),
+         "body link02: inertia about the COM"),
+    ],
+    ids=["1% mass", "1 mm COM", "0.5 mm joint offset", "flipped axis", "swapped product"],
+)
+def test_rounded_pair_still_catches_real_errors(tmp_path, mjcf_edit, urdf_edit, diagnosis):
+    report = _z1(tmp_path, mjcf_edit, urdf_edit)
+    assert not report.passed
+    assert report.diagnosis.startswith(diagnosis), report.diagnosis
+
+
+def test_every_discrepancy_is_listed_in_chain_order_with_observability():
+    mjcf = _perturb(r'mass="1.06513649"', 'mass="1.0757878549"')  # forearm, 1 %
+    # shoulder_yaw_link rotates about one axis only: its products of inertia are unseen
+    mjcf = _perturb(r'fullinertia="0.13488033 0.11328369 0.0904633 -0.00213041 -0.00012485 '
+                    r'0.00068555"', 'fullinertia="0.13488033 0.11328369 0.0904633 -0.00012485 '
+                    '-0.00213041 0.00068555"', mjcf)  # fmt: skip
+    report = _validate_mjcf(mjcf)
+    items = [(d.quantity, d.item, d.observable) for d in report.discrepancies]
+    assert items == [("body inertia", "shoulder_yaw_link", False),
+                     ("body mass", "forearm_link", True)], items  # fmt: skip
+    assert report.diagnosis == report.discrepancies[0].description
+    assert all(d.urdf_value is not None and d.mjcf_value is not None for d in report.discrepancies)
+    data = report.to_dict()
+    assert [d["item"] for d in data["discrepancies"]] == ["shoulder_yaw_link", "forearm_link"]
+    assert data["discrepancies"][0]["observable"] is False
+
+
+def test_an_unlimited_motor_is_named_as_such():
+    mjcf = re.sub(r'(<motor[^>]*joint="elbow"[^>]*?) ctrlrange="[^"]*"', r"\1", FILES.mjcf)
+    mjcf = re.sub(r'(<motor[^>]*joint="elbow"[^>]*?) ctrllimited="true"', r"\1", mjcf)
+    assert mjcf != FILES.mjcf
+    report = _validate_mjcf(mjcf)
+    desc = next(d.description for d in report.discrepancies if d.quantity == "torque limit")
+    assert desc == "joint elbow: torque limit 60 vs none N m"
 
 
 def test_cli_builtin_passes_and_writes_json(tmp_path):
@@ -196,7 +291,7 @@ def test_cli_mismatch_exits_1_with_diagnosis(tmp_path):
         ],
     )
     assert result.exit_code == 1
-    assert "diagnosis: body forearm_link: mass 1.06513649 vs 1.075787855 kg" in result.output
+    assert "diagnosis: body forearm_link: mass 1.06514 vs 1.07579 kg" in result.output
 
 
 def _bad_inputs(tmp_path):

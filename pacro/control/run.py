@@ -9,7 +9,7 @@ from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
-from ..exceptions import ParameterError, UnknownNameError
+from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, tracking_errors
 from .mpc import MpcController, MpcSettings
@@ -138,6 +138,38 @@ def _preplan_settings(task: Task, config: RunConfig) -> PreplanSettings:
     return PreplanSettings(node_dt=0.008, velocity_penalty=0.0, crop_step=None)
 
 
+def arm_reach(pin_model) -> tuple[np.ndarray, float]:
+    """Position of the first joint and the largest tip distance from it [m] (chain unfolded).
+
+    The sum of the joint-to-joint offsets after the first joint and the tip's offset from the
+    last joint: no configuration puts the tip further away.
+    """
+    import pinocchio as pin
+
+    data = pin_model.createData()
+    pin.framesForwardKinematics(pin_model, data, pin.neutral(pin_model))
+    base = data.oMi[1].translation.copy()
+    reach = sum(float(np.linalg.norm(pin_model.jointPlacements[j].translation))
+                for j in range(2, pin_model.njoints))  # fmt: skip
+    tip = pin_model.frames[pin_model.getFrameId("pendulum_tip")]
+    reach += float(np.linalg.norm(tip.placement.translation))
+    return base, reach
+
+
+def check_reach(pin_model, times: np.ndarray, points: np.ndarray) -> None:
+    """Refuse a target trajectory that leaves the arm's reach, before any planning.
+
+    Raises:
+        UnreachableTargetError: A target lies beyond the reach (or is not finite).
+    """
+    base, reach = arm_reach(pin_model)
+    dist = np.linalg.norm(np.asarray(points) - base, axis=1)
+    bad = ~(dist <= reach)  # NaN counts as bad
+    if bad.any():
+        k = int(np.argmax(np.where(np.isfinite(dist), dist, np.inf)))
+        raise UnreachableTargetError(float(dist[k]), reach, float(times[k]))
+
+
 def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
     """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
 
@@ -175,6 +207,7 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
     problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))
     factory = ProblemFactory(pin_model, x0, np.array(params.torque_limits), problem)
     target = task.build(factory.tip_position(x0), config.duration, sim_dt)
+    check_reach(pin_model, target.t, target.p)
     plan, reference, profile, states = None, target, None, None
     if config.controller == "pmpc":
         plan_factory = ProblemFactory(

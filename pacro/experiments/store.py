@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from .._io import write_atomic
+from .._io import check_writable_dir, write_atomic
 from ..exceptions import OutputError
 from .grid import RunSpec
 
@@ -50,13 +50,8 @@ class ResultStore:
         Raises:
             OutputError: The folder cannot be created or written.
         """
-        try:
-            self.records_dir.mkdir(parents=True, exist_ok=True)
-            probe = self.records_dir / ".write-test"
-            probe.write_bytes(b"")
-            probe.unlink()
-        except OSError as e:
-            raise OutputError(str(self.root), e.strerror or str(e)) from e
+        check_writable_dir(self.root)
+        self.records_dir.mkdir(parents=True, exist_ok=True)
 
     def path(self, spec: RunSpec) -> Path:
         """The record file of a run."""

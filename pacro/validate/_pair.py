@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
+from pathlib import Path
 
 import mujoco
 import numpy as np
@@ -12,6 +13,8 @@ import pinocchio as pin
 
 from ..exceptions import JointMatchError, ModelFileError, ParameterError
 from ..models import load_mujoco_xml, load_pinocchio_urdf
+from ._match import match_frames, match_joints, mj_joints, pin_joints
+from ._precision import FULL_PRECISION, printed_digits
 
 
 def _pin_kind(model: pin.Model, jid: int) -> str:
@@ -104,11 +107,18 @@ class ModelPair:
         frames: Sequence[tuple[str, str]] = (),
         urdf_source: str = "<urdf>",
         mjcf_source: str = "<mjcf>",
+        urdf_digits: int = FULL_PRECISION,
+        mjcf_digits: int = FULL_PRECISION,
+        auto_frames: bool = True,
     ) -> None:
         self.pin_model = pin_model
         self.mj_model = mj_model
         self.urdf_source = urdf_source
         self.mjcf_source = mjcf_source
+        self.urdf_digits = urdf_digits
+        self.mjcf_digits = mjcf_digits
+        self.matching: list[str] = []
+        self._auto_frames = auto_frames
         self.joints = self._match_joints(dict(joint_map or {}))
         self.frames, self.missing_frames = self._match_frames(frames)
         self.pin_v_index = np.array([j.pin_v for j in self.joints], dtype=int)
@@ -141,6 +151,8 @@ class ModelPair:
         """
         pin_model = load_pinocchio_urdf(urdf, is_text=is_text)
         mj_model = load_mujoco_xml(mjcf, is_text=is_text, assets=mjcf_assets)
+        urdf_text = str(urdf) if is_text else Path(urdf).read_text(errors="replace")
+        mjcf_text = str(mjcf) if is_text else Path(mjcf).read_text(errors="replace")
         return cls(
             pin_model,
             mj_model,
@@ -148,6 +160,8 @@ class ModelPair:
             frames,
             "<urdf text>" if is_text else str(urdf),
             "<mjcf text>" if is_text else str(mjcf),
+            printed_digits(urdf_text),
+            printed_digits(mjcf_text),
         )
 
     # -- matching ---------------------------------------------------------------------------
@@ -163,33 +177,27 @@ class ModelPair:
                 self.mjcf_source,
                 f"only hinge and slide joints are supported (fixed base); found {unsupported}",
             )
-        mj_names = {mm.joint(i).name: i for i in range(mm.njnt)}
         unknown_map = [k for k in joint_map if not pm.existJointName(k)]
         if unknown_map:
             raise ParameterError("joint_map", unknown_map, "URDF joint names")
-        matched, only_pin, mismatch = [], [], []
-        used = set()
+        pj, mjs = pin_joints(pm, _pin_kind), mj_joints(mm, _MJ_KIND)
+        match, notes = match_joints(pj, mjs, joint_map)
+        self.matching += notes
+        matched, mismatch = [], []
         for jid in range(1, pm.njoints):
-            name = pm.names[jid]
-            mj_name = joint_map.get(name, name)
-            if mj_name not in mj_names:
-                only_pin.append(name)
-                continue
-            mid = mj_names[mj_name]
-            used.add(mj_name)
+            name, mid = pm.names[jid], match[jid]
             kind, mj_kind = _pin_kind(pm, jid), _MJ_KIND[int(mm.jnt_type[mid])]
             if kind != mj_kind or pm.nvs[jid] != 1:
                 mismatch.append(f"{name} ({kind} vs {mj_kind})")
                 continue
             matched.append(
                 MatchedJoint(
-                    name, mj_name, kind, jid, pm.idx_qs[jid], pm.nqs[jid], pm.idx_vs[jid],
-                    mid, int(mm.jnt_qposadr[mid]), int(mm.jnt_dofadr[mid]),
+                    name, mm.joint(mid).name, kind, jid, pm.idx_qs[jid], pm.nqs[jid],
+                    pm.idx_vs[jid], mid, int(mm.jnt_qposadr[mid]), int(mm.jnt_dofadr[mid]),
                 )
             )  # fmt: skip
-        only_mj = [n for n in mj_names if n not in used]
-        if only_pin or only_mj or mismatch:
-            raise JointMatchError(only_pin, only_mj, mismatch)
+        if mismatch:
+            raise JointMatchError((), (), mismatch)
         return tuple(matched)
 
     def _match_frames(
@@ -197,6 +205,9 @@ class ModelPair:
     ) -> tuple[tuple[FramePair, ...], tuple[str, ...]]:
         pm, mm = self.pin_model, self.mj_model
         pairs, missing = [], []
+        if not frames and self._auto_frames:
+            frames, notes = match_frames(pm, mm)
+            self.matching += notes
         for urdf_name, mj_name in frames:
             problems = []
             if not pm.existFrame(urdf_name):

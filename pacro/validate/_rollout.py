@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import mujoco
@@ -9,6 +10,7 @@ import numpy as np
 import pinocchio as pin
 
 from ._pair import ModelPair, unconstrained_copy
+from ._precision import SAFETY
 from .report import ValidationSettings
 
 SUPPORTED_INTEGRATORS = ("Euler", "RK4")
@@ -23,12 +25,17 @@ class RolloutErrors:
         joint_error: |q_pin - q_mj| per step and joint [rad or m].
         frame_error: Position divergence per step and frame [m].
         integrator: MuJoCo integrator that Pinocchio replicated.
+        joint_allowance: Divergence the printed precision of the files explains, per step and
+            joint (Pinocchio rollouts of the URDF perturbed within that precision).
+        frame_allowance: The same for the frames.
     """
 
     t: np.ndarray
     joint_error: np.ndarray
     frame_error: np.ndarray
     integrator: str
+    joint_allowance: np.ndarray
+    frame_allowance: np.ndarray
 
 
 def _integrator_name(mm: mujoco.MjModel) -> str:
@@ -40,7 +47,8 @@ def _integrator_name(mm: mujoco.MjModel) -> str:
     }.get(int(mm.opt.integrator), str(mm.opt.integrator))
 
 
-def rollout(pair: ModelPair, settings: ValidationSettings) -> RolloutErrors | None:
+def rollout(pair: ModelPair, settings: ValidationSettings,
+            perturbed: Sequence[pin.Model] = ()) -> RolloutErrors | None:  # fmt: skip
     """Apply one seeded torque sequence open loop from the same state in both simulators.
 
     The start state is the MJCF's first keyframe, else ``qpos0``, at rest. The rollout stops
@@ -82,12 +90,49 @@ def rollout(pair: ModelPair, settings: ValidationSettings) -> RolloutErrors | No
     t = np.arange(steps) * h
     taus = g0 + amp * np.sin(2 * np.pi * freq * t[:, None] + phase)
 
+    ours = _pin_trajectory(pair, pm, angles0, taus, h, name)
+    mj_q_index = [j.mj_q for j in pair.joints]
+    mj_angles = np.full((steps, pair.nv), np.nan)
+    mj_frames = np.full((steps, len(pair.frames), 3), np.nan)
+    for k in range(steps):
+        md.qfrc_applied[:] = pair.to_mj_v(taus[k])
+        mujoco.mj_step(mm_local, md)
+        mujoco.mj_kinematics(mm_local, md)  # mj_step leaves positions of the pre-step state
+        if not np.all(np.isfinite(md.qpos)):
+            break
+        mj_angles[k] = md.qpos[mj_q_index]
+        for i, f in enumerate(pair.frames):
+            mj_frames[k, i] = md.site_xpos[f.mj_id] if f.mj_type == "site" else md.xpos[f.mj_id]
+    joint_err, frame_err = _divergence(ours, (mj_angles, mj_frames))
+    joint_allow, frame_allow = np.zeros_like(joint_err), np.zeros_like(frame_err)
+    for model in perturbed:  # the envelope that rounding of the printed numbers can explain
+        ja, fa = _divergence(_pin_trajectory(pair, model, angles0, taus, h, name), ours)
+        joint_allow, frame_allow = np.maximum(joint_allow, ja), np.maximum(frame_allow, fa)
+    return RolloutErrors((np.arange(steps) + 1) * h, joint_err, frame_err, name,
+                         SAFETY * joint_allow, SAFETY * frame_allow)  # fmt: skip
+
+
+def _divergence(a: tuple[np.ndarray, np.ndarray],
+                b: tuple[np.ndarray, np.ndarray]) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Joint and frame divergence of two trajectories (inf once either is not finite)."""
+    joint = np.abs(a[0] - b[0])
+    frame = np.linalg.norm(a[1] - b[1], axis=2) if a[1].size else np.zeros(joint.shape[:1] + (0,))
+    bad = ~(np.all(np.isfinite(joint), axis=1) & np.all(np.isfinite(frame), axis=1))
+    if bad.any():
+        first = int(np.argmax(bad))
+        joint[first:], frame[first:] = np.inf, np.inf
+    return joint, frame
+
+
+def _pin_trajectory(pair: ModelPair, pm: pin.Model, angles0: np.ndarray, taus: np.ndarray,
+                    h: float, name: str) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Joint angles and frame positions after each step of Pinocchio's replica integrator."""
     pd = pm.createData()
     damping = pm.damping.copy()
     q, v = pair.to_pin_q(angles0), np.zeros(pm.nv)
-    joint_err = np.zeros((steps, pair.nv))
-    frame_err = np.zeros((steps, len(pair.frames)))
-    mj_q_index = [j.mj_q for j in pair.joints]
+    steps = taus.shape[0]
+    angles = np.full((steps, pair.nv), np.nan)
+    frames = np.full((steps, len(pair.frames), 3), np.nan)
 
     def accel(qc: np.ndarray, vc: np.ndarray, tau_pin: np.ndarray) -> np.ndarray:
         return pin.aba(pm, pd, qc, vc, tau_pin - damping * vc)
@@ -113,19 +158,13 @@ def rollout(pair: ModelPair, settings: ValidationSettings) -> RolloutErrors | No
             k4a = accel(q4, k4v, tau_pin)
             q = pin.integrate(pm, q, h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v))
             v = v + h / 6 * (k1a + 2 * k2a + 2 * k3a + k4a)
-        md.qfrc_applied[:] = pair.to_mj_v(taus[k])
-        mujoco.mj_step(mm_local, md)
-        mujoco.mj_kinematics(mm_local, md)  # mj_step leaves positions of the pre-step state
-        pin_angles = _angles(pair, q)
-        joint_err[k] = np.abs(pin_angles - md.qpos[mj_q_index])
-        if not (np.all(np.isfinite(joint_err[k])) and np.all(np.isfinite(v))):
-            joint_err[k:], frame_err[k:] = np.inf, np.inf
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
             break
+        angles[k] = _angles(pair, q)
         pin.framesForwardKinematics(pm, pd, q)
         for i, f in enumerate(pair.frames):
-            mpos = md.site_xpos[f.mj_id] if f.mj_type == "site" else md.xpos[f.mj_id]
-            frame_err[k, i] = np.linalg.norm(pd.oMf[f.pin_frame].translation - mpos)
-    return RolloutErrors((np.arange(steps) + 1) * h, joint_err, frame_err, name)
+            frames[k, i] = pd.oMf[f.pin_frame].translation
+    return angles, frames
 
 
 def _angles(pair: ModelPair, q: np.ndarray) -> np.ndarray:

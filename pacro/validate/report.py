@@ -51,6 +51,9 @@ class ValidationSettings:
         torque_range: Joint torques are drawn from U(-tau, tau) [N m].
         acceleration_range: Joint accelerations are drawn from U(-a, a) [rad/s^2].
         tolerances: Pass/fail thresholds.
+        strict: Judge against the tolerances alone, ignoring the precision the files print
+            (by default a file printed with 6 significant digits is allowed the differences
+            that rounding to 6 digits can make, propagated to every derived quantity).
     """
 
     samples: int = 10000
@@ -60,6 +63,7 @@ class ValidationSettings:
     torque_range: float = 20.0  # [N m]
     acceleration_range: float = 5.0  # [rad/s^2]
     tolerances: Tolerances = field(default_factory=Tolerances)
+    strict: bool = False
 
     def __post_init__(self) -> None:
         if not (isinstance(self.samples, int) and self.samples >= 1):
@@ -70,6 +74,44 @@ class ValidationSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One static comparison of one body or joint quantity between the two files.
+
+    Attributes:
+        quantity: What was compared (e.g. ``"body mass"``, ``"joint axis"``).
+        item: The body or joint.
+        urdf_value: The URDF's value (world frame at q = 0 for bodies and axes); ``None``:
+            the URDF has none (e.g. no limit).
+        mjcf_value: The MJCF's value; ``None``: the MJCF has none (e.g. an unlimited motor).
+        unit: Unit of the values.
+        error: Largest absolute difference.
+        scale: Magnitude of the quantity (the relative tolerance applies to it).
+        allowance: Difference that the printed precision of the two files allows.
+        tolerance: ``atol + rtol * scale + allowance``.
+        observable: Whether the dynamics of this chain see the difference (``None``: not
+            assessed, e.g. for limits, which free dynamics never see).
+        description: One line naming the item, both values and the quantity.
+    """
+
+    quantity: str
+    item: str
+    urdf_value: float | tuple[float, ...] | None
+    mjcf_value: float | tuple[float, ...] | None
+    unit: str
+    error: float
+    scale: float
+    allowance: float = 0.0
+    tolerance: float = 0.0
+    observable: bool | None = None
+    description: str = ""
+
+    @property
+    def passed(self) -> bool:
+        """Whether the difference is within tolerance."""
+        return bool(self.error <= self.tolerance)
 
 
 @dataclass(frozen=True)
@@ -115,6 +157,8 @@ class ValidationReport:
         settings: What was compared.
         results: One entry per quantity.
         diagnosis: Where the models first differ (``None`` when they agree).
+        discrepancies: Every static difference out of tolerance, in chain order.
+        matching: How joints and frames were matched, one line each.
         notes: Remarks that do not fail the validation (e.g. what was excluded and why).
         timings: Wall time per stage [s].
     """
@@ -128,6 +172,8 @@ class ValidationReport:
     diagnosis: str | None
     notes: tuple[str, ...]
     timings: dict[str, float]
+    discrepancies: tuple[Finding, ...] = ()
+    matching: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -147,4 +193,6 @@ class ValidationReport:
         """JSON-ready dictionary."""
         out = asdict(self)
         out["passed"] = self.passed
+        for d, f in zip(out["discrepancies"], self.discrepancies, strict=True):
+            d["passed"] = f.passed
         return out
