@@ -15,6 +15,7 @@
   </default>
   <worldbody>
     <body name="wam_base" pos="0 -0.0075 1.2" childclass="wam">
+      <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
       <geom name="wam_base_visual_0" class="visual" type="box" size="0.1 0.1 0.125" pos="0 0 0.125" rgba="0.25 0.25 0.28 1"/>
       <geom name="wam_base_collision_0" class="collision" type="box" size="0.1 0.1 0.125" pos="0 0 0.125"/>
       <body name="shoulder_yaw_link" pos="0 0 0.346" quat="0.5 -0.5 0.5 -0.5">
@@ -42,10 +43,12 @@
               <geom name="forearm_link_visual_1" class="visual" type="box" size="0.05 0.035 0.035" pos="-0.02 0 0.03" rgba="0.75 0.75 0.78 1"/>
               <geom name="forearm_link_collision_1" class="collision" type="box" size="0.05 0.035 0.035" pos="-0.02 0 0.03"/>
               <body name="plate" pos="-0.045 0 0.35">
+                <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
                 <geom name="plate_visual_0" class="visual" type="cylinder" size="0.04 0.0025" pos="0 0 0.0025" rgba="0.25 0.25 0.28 1"/>
                 <geom name="plate_collision_0" class="collision" type="cylinder" size="0.04 0.0025" pos="0 0 0.0025"/>
                 <site name="ee" pos="0 0 0"/>
                 <body name="pole" pos="0 0 0.005">
+                  <inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>
                   <geom name="pole_visual_0" class="visual" type="cylinder" size="0.008 0.025" pos="0 0 0.025" rgba="0.25 0.25 0.28 1"/>
                   <geom name="pole_collision_0" class="collision" type="cylinder" size="0.008 0.025" pos="0 0 0.025"/>
                   <site name="pendulum_base" pos="0 0 0.05"/>

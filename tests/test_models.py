@@ -239,3 +239,41 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
     )
     assert result.exit_code == 2
     assert "standard" in result.output and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize("mount", ["standard", "rotated"])
+def test_pinocchio_reads_our_mjcf_like_our_urdf(mount, tmp_path):
+    """A third parser's opinion: Pinocchio's MJCF parser against the URDF, up to the base pose.
+
+    Pinocchio's MJCF parser takes the top body (wam_base) as its root and drops that body's
+    pose in the world; the comparison puts it back (gravity and frames in the base frame). It
+    also misplaces a site in a body welded to another welded body (pendulum_base, on the pole:
+    pin 4.0.0 puts it 0.35 m low), so frames are compared on bodies and the tip site.
+    """
+    import mujoco
+    import pinocchio as pin
+
+    files = generate(preset_params("default", mount))
+    (tmp_path / "r.xml").write_text(files.mjcf)
+    from_urdf = pin.buildModelFromXML(files.urdf)
+    from_mjcf = pin.buildModelFromMJCF(str(tmp_path / "r.xml"))
+    assert from_mjcf.nq == from_urdf.nq == 6 and from_mjcf.nv == 6
+    mm = mujoco.MjModel.from_xml_string(files.mjcf)
+    base = pin.XYZQUATToSE3(np.r_[mm.body("wam_base").pos,
+                                  np.roll(mm.body("wam_base").quat, -1)])  # fmt: skip
+    from_mjcf.gravity = pin.Motion(np.r_[base.rotation.T @ from_urdf.gravity.linear, 0, 0, 0])
+    a, b = from_urdf.createData(), from_mjcf.createData()
+    rng = np.random.default_rng(3)
+    for _ in range(20):
+        q = rng.uniform(-1.5, 1.5, 6)
+        ma, mb = pin.crba(from_urdf, a, q), pin.crba(from_mjcf, b, q)
+        assert np.abs(np.triu(ma) - np.triu(mb)).max() < 1e-12
+        ga = pin.computeGeneralizedGravity(from_urdf, a, q)
+        gb = pin.computeGeneralizedGravity(from_mjcf, b, q)
+        assert np.abs(ga - gb).max() < 1e-10
+        pin.framesForwardKinematics(from_urdf, a, q)
+        pin.framesForwardKinematics(from_mjcf, b, q)
+        for name in ("forearm_link", "plate", "pole", "pendulum", "ee", "pendulum_tip"):
+            world = base * b.oMf[from_mjcf.getFrameId(name)]
+            assert np.abs(world.translation - a.oMf[from_urdf.getFrameId(name)].translation
+                          ).max() < 1e-12  # fmt: skip

@@ -121,6 +121,8 @@ class _Writer:
                 f'{inner}<inertial pos="{vec(link.inertial.com)}" mass="{num(link.inertial.mass)}"'
                 f' fullinertia="{vec((ixx, iyy, izz, ixy, ixz, iyz))}"/>'
             )
+        else:  # massless (base, plate, pole): explicit, so Pinocchio's MJCF parser reads it too
+            self.lines.append(f'{inner}<inertial pos="0 0 0" mass="0" diaginertia="0 0 0"/>')
         for j in joints:
             self.lines.append(inner + _joint(j))
         for i, geom in enumerate(link.geometry):
