@@ -133,6 +133,34 @@ def _print_report(report) -> None:
                f"rollout {report.timings['rollout_s']:.2f} s")  # fmt: skip
 
 
+def _plausibility(urdf: Path | None, mjcf: Path | None, json_path: Path | None) -> None:
+    import json
+    from dataclasses import asdict
+
+    from ._io import write_atomic
+    from .validate import check_mjcf, check_urdf
+
+    report = check_urdf(urdf) if urdf is not None else check_mjcf(mjcf)
+    click.echo(f"{report.source}: {'PLAUSIBLE' if report.passed else 'IMPLAUSIBLE'} (a "
+               f"principal moment above {report.tolerance:g} x the largest its geometry "
+               "allows is flagged)")  # fmt: skip
+    click.echo(f"  {'body':<22} {'mass [kg]':>10} {'moment/bound':>12}  status")
+    for b in report.bodies:
+        click.echo(f"  {b.body:<22} {b.mass:>10.4g} {b.ratio:>12.3g}  "
+                   f"{'ok' if b.plausible else 'IMPLAUSIBLE'}")  # fmt: skip
+    for b in report.bodies:
+        if not b.plausible:
+            click.echo(f"  {b.description}")
+    for line in report.skipped:
+        click.echo(f"  skipped {line}")
+    if json_path is not None:
+        data = {**asdict(report), "passed": report.passed}
+        write_atomic(json_path, json.dumps(data, indent=2, default=float))
+        click.echo(f"wrote {json_path}")
+    if not report.passed:
+        click.get_current_context().exit(EXIT_FAILED)
+
+
 @main.command("validate-models")
 @click.option("--urdf", type=click.Path(path_type=Path), help="URDF file (with --mjcf).")
 @click.option("--mjcf", type=click.Path(path_type=Path), help="MJCF file (with --urdf).")
@@ -198,10 +226,13 @@ def validate_models(
         validate_files,
     )
 
-    if (urdf is None) != (mjcf is None):
-        raise click.UsageError("--urdf and --mjcf go together")
     if json_path is not None:
         check_writable_file(json_path)
+    if (urdf is None) != (mjcf is None):  # one file alone: is it physically plausible?
+        if frames or joints:
+            raise click.UsageError("--frame and --joint need both --urdf and --mjcf")
+        _plausibility(urdf, mjcf, json_path)
+        return
     settings = ValidationSettings(
         samples=samples,
         seed=seed,

@@ -5,6 +5,7 @@ import re
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 import pytest
 from click.testing import CliRunner
 
@@ -337,9 +338,46 @@ def test_loading_errors_are_typed():
         ModelPair.load("/nonexistent.urdf", "/nonexistent.xml")
 
 
-def test_cli_urdf_without_mjcf_is_a_usage_error(tmp_path):
+def test_cli_frame_map_without_both_files_is_a_usage_error(tmp_path):
     urdf = tmp_path / "a.urdf"
     urdf.write_text(FILES.urdf)
-    result = CliRunner().invoke(main, ["validate-models", "--urdf", str(urdf)])
+    result = CliRunner().invoke(main, ["validate-models", "--urdf", str(urdf), "--joint", "a=b"])
     assert result.exit_code == 2
-    assert "--urdf and --mjcf go together" in result.output
+    assert "--frame and --joint need both --urdf and --mjcf" in result.output
+
+
+def test_plausibility_flags_the_report_pendulum_and_passes_the_default(tmp_path):
+    from pacro.validate import check_mjcf, check_urdf
+
+    for preset in ("default", "report"):
+        files = generate(preset_params(preset, "rotated"))
+        (tmp_path / "a.urdf").write_text(files.urdf)
+        (tmp_path / "a.xml").write_text(files.mjcf)
+        for report in (check_urdf(tmp_path / "a.urdf"), check_mjcf(tmp_path / "a.xml")):
+            flagged = [b.body for b in report.bodies if not b.plausible]
+            assert flagged == ([] if preset == "default" else ["pendulum"]), (preset, flagged)
+            pendulum = next(b for b in report.bodies if b.body == "pendulum")
+            # a solid cylinder's largest-possible ratio about its axis is 1/2
+            expected = 0.5 if preset == "default" else 50.0
+            assert pendulum.ratio == pytest.approx(expected, rel=1e-3)
+            assert pendulum.solid[int(np.argmax(pendulum.moments))] > 0
+
+
+def test_cli_one_file_checks_plausibility(tmp_path):
+    files = generate(preset_params("report", "standard"))
+    (tmp_path / "r.urdf").write_text(files.urdf)
+    result = CliRunner().invoke(main, ["validate-models", "--urdf", str(tmp_path / "r.urdf"),
+                                       "--json", str(tmp_path / "p.json")])  # fmt: skip
+    assert result.exit_code == 1, result.output
+    assert "body pendulum: principal moment 0.005625 kg m^2 is 50 x" in result.output
+    assert json.loads((tmp_path / "p.json").read_text())["passed"] is False
+    bad = CliRunner().invoke(main, ["validate-models", "--mjcf", str(tmp_path / "none.xml")])
+    assert bad.exit_code == 2 and "no such file" in bad.output
+
+
+def test_cli_unwritable_json_is_refused_before_any_work(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = CliRunner().invoke(main, ["validate-models", "--json", str(blocker / "r.json")])
+    assert result.exit_code == 2 and result.output.startswith("error: ")
+    assert "PASS" not in result.output

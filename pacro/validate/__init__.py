@@ -3,10 +3,16 @@
 from ._pair import FramePair, MatchedJoint, ModelPair
 from .convert import mjcf_from_urdf
 from .core import BUILTIN_FRAMES, builtin_setups, validate_builtin, validate_files, validate_pair
-from .report import QuantityResult, Tolerances, ValidationReport, ValidationSettings
+from .plausibility import BodyPlausibility, PlausibilityReport, check_mjcf, check_urdf
+from .report import Finding, QuantityResult, Tolerances, ValidationReport, ValidationSettings
 
 __all__ = [
     "BUILTIN_FRAMES",
+    "BodyPlausibility",
+    "Finding",
+    "PlausibilityReport",
+    "check_mjcf",
+    "check_urdf",
     "FramePair",
     "MatchedJoint",
     "ModelPair",
