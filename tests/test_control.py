@@ -510,3 +510,19 @@ def test_penalized_hinge_inputs_stay_negligible():
     # gravity torque at 1 deg of tilt (0.5 kg * 9.81 m/s^2 * 0.15 m * sin 1 deg ~ 1.3e-2 N m).
     assert np.abs(us[:, 4:]).max() < 1e-4
     assert np.abs(us[:, :4]).max() > 1.0  # while the arm inputs do the work
+
+
+def test_run_refuses_unwritable_out_and_unreachable_targets_up_front(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    result = CliRunner().invoke(main, ["run-setpoint", "--out", str(blocker / "run")])
+    assert result.exit_code == 2 and result.output.startswith("error: "), result.output
+    assert "cannot write here" in result.output
+    far = CliRunner().invoke(main, ["run-circle", "--radius", "1e9", "--out", str(tmp_path / "o")])
+    assert far.exit_code == 2 and "target out of reach" in far.output, far.output
+    assert len(far.output.strip().splitlines()) == 1
+    assert not (tmp_path / "o").exists()  # the output check leaves no folder behind
+    from pacro.exceptions import UnreachableTargetError
+
+    with pytest.raises(UnreachableTargetError, match="reaches 1.259 m"):
+        run(CircleTask(radius=0.8), RunConfig(duration=0.2))

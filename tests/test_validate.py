@@ -381,3 +381,51 @@ def test_cli_unwritable_json_is_refused_before_any_work(tmp_path):
     result = CliRunner().invoke(main, ["validate-models", "--json", str(blocker / "r.json")])
     assert result.exit_code == 2 and result.output.startswith("error: ")
     assert "PASS" not in result.output
+
+
+_TWIN_URDF = """<robot name="twin">
+  <link name="base"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0"
+    ixz="0" iyz="0"/></inertial></link>
+  <link name="l1"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0"
+    ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0"
+    ixz="0" iyz="0"/></inertial></link>
+  <joint name="{a}" type="revolute"><parent link="base"/><child link="l1"/>
+    <origin xyz="0.1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+  <joint name="{b}" type="revolute"><parent link="base"/><child link="l2"/>
+    <origin xyz="-0.1 0 0"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>"""
+_TWIN_MJCF = """<mujoco><worldbody><body name="base">
+  <body name="l1" pos="0.1 0 0"><inertial pos="0 0 0" mass="1" diaginertia="0.1 0.1 0.1"/>
+    <joint name="left" axis="0 0 1" range="-1 1"/></body>
+  <body name="l2" pos="-0.1 0 0"><inertial pos="0 0 0" mass="1" diaginertia="0.1 0.1 0.1"/>
+    <joint name="right" axis="0 0 1" range="-1 1"/></body>
+</body></worldbody></mujoco>"""
+
+
+def test_ambiguous_joints_are_refused_naming_the_candidates():
+    with pytest.raises(JointMatchError) as info:
+        ModelPair.load(_TWIN_URDF.format(a="j7", b="j9"), _TWIN_MJCF, is_text=True)
+    assert info.value.ambiguous == ("j7 -> left or right", "j9 -> left or right")
+    assert "give --joint" in str(info.value)
+    pair = ModelPair.load(_TWIN_URDF.format(a="j7", b="j9"), _TWIN_MJCF, is_text=True,
+                          joint_map={"j7": "left", "j9": "right"})  # fmt: skip
+    assert [j.mj_name for j in pair.joints] == ["left", "right"]
+
+
+def test_no_mujoco_log_file_is_left_behind(tmp_path, monkeypatch):
+    import mujoco
+
+    from pacro.control.simulation import route_mujoco_warnings
+
+    monkeypatch.chdir(tmp_path)
+    route_mujoco_warnings()
+    model = mujoco.MjModel.from_xml_string(FILES.mjcf)
+    data = mujoco.MjData(model)
+    data.qacc_warmstart[:] = float("nan")
+    data.qvel[:] = 1e30  # blows up: MuJoCo warns
+    mujoco.mj_step(model, data)
+    assert data.warning[mujoco.mjtWarning.mjWARN_BADQVEL].number > 0
+    assert not (tmp_path / "MUJOCO_LOG.TXT").exists()
