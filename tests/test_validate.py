@@ -259,7 +259,7 @@ def test_an_unlimited_motor_is_named_as_such():
     assert mjcf != FILES.mjcf
     report = _validate_mjcf(mjcf)
     desc = next(d.description for d in report.discrepancies if d.quantity == "torque limit")
-    assert desc == "joint elbow: torque limit 60 vs none N m"
+    assert desc == "joint elbow: torque limit 60 N m vs none"
 
 
 def test_cli_builtin_passes_and_writes_json(tmp_path):

@@ -160,6 +160,9 @@ def _describe(quantity: str, item: str, a: Value, b: Value, unit: str, error: fl
         return (f"body {item}: inertia about the COM (xx yy zz xy xz yz) {ta} vs {tb} {unit} "
                 f"(differs by {error:.3g})")  # fmt: skip
     frame = " (world frame)" if quantity in ("joint axis", "joint placement") else ""
+    if a is None or b is None:  # "limit 1500 N m vs none"
+        ta, tb = (ta if a is None else f"{ta} {unit}"), (tb if b is None else f"{tb} {unit}")
+        return f"{kind} {item}: {label} {ta} vs {tb}{frame}"
     return f"{kind} {item}: {label} {ta} vs {tb} {unit}{frame}"
 
 
