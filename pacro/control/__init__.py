@@ -7,7 +7,7 @@ from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
 from .output import save_run
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings, upright_rotation
-from .run import CONTROLLERS, RunConfig, RunResult, run
+from .run import CONTROLLERS, PreparedRun, RunConfig, RunResult, prepare, run
 from .simulation import FALL_ANGLE_DEG, SimulationRecord, pendulum_angle_deg, simulate
 from .tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task
 from .trajectories import (
@@ -36,6 +36,7 @@ __all__ = [
     "MpcController",
     "MpcSettings",
     "Preplan",
+    "PreparedRun",
     "PreplanSettings",
     "ProblemFactory",
     "ProblemSettings",
@@ -52,6 +53,7 @@ __all__ = [
     "figure_eight",
     "load_trajectory",
     "pendulum_angle_deg",
+    "prepare",
     "preplan",
     "run",
     "save_run",

@@ -170,20 +170,38 @@ def check_reach(pin_model, times: np.ndarray, points: np.ndarray) -> None:
         raise UnreachableTargetError(float(dist[k]), reach, float(times[k]))
 
 
-def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
-    """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
+@dataclass(frozen=True)
+class PreparedRun:
+    """Everything a run builds before the closed loop: model, task, plan and controller.
 
-    Args:
-        task: What the tip should do.
-        config: Settings (default: the report's headline PMPC run).
-        **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace (e.g.
-            ``pendulum=PendulumParams(length=0.4)``).
+    Attributes:
+        config: The settings, with the MPC settings actually used.
+        params: The model parameters.
+        pin_model: Planner model (Pinocchio).
+        mj_model: Plant model (MuJoCo, robot only).
+        q0: Initial joint positions.
+        target: Tip target per simulation step.
+        controller: The controller, built once (``reset`` / ``step``).
+        plan: The offline plan (PMPC), else ``None``.
+    """
 
-    Returns:
-        The result; a fall is a result (``fell`` true, data kept up to the fall), not an error.
+    config: RunConfig
+    params: object
+    pin_model: object
+    mj_model: object
+    q0: np.ndarray
+    target: object
+    controller: MpcController
+    plan: Preplan | None
+
+
+def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> PreparedRun:
+    """Build models, target, plan (PMPC) and controller of a run, without running it.
+
+    :func:`run` is ``prepare`` plus the closed loop in MuJoCo; other loops (the Gymnasium
+    environment's MPC policy) use the same controller.
     """
     config = config or RunConfig()
-    start = time.perf_counter()
     conf = get_configuration(config.configuration)
     params = preset_params(config.preset, conf.mount, **model_overrides)
     pin_model, mj_model = load_pinocchio(params), load_mujoco(params)
@@ -219,15 +237,35 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
         plan = preplan(plan_factory, target, _preplan_settings(task, config))
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
         reference, profile, states = plan.tip, plan.rotation, plan.states
-    controller = MpcController(factory, reference, replace(mpc_settings, problem=problem),
-                               angle_profile=profile, state_plan=states)  # fmt: skip
+    mpc_settings = replace(mpc_settings, problem=problem)
+    controller = MpcController(factory, reference, mpc_settings, angle_profile=profile,
+                               state_plan=states)  # fmt: skip
+    return PreparedRun(replace(config, mpc=mpc_settings), params, pin_model, mj_model, q0,
+                       target, controller, plan)  # fmt: skip
+
+
+def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
+    """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
+
+    Args:
+        task: What the tip should do.
+        config: Settings (default: the report's headline PMPC run).
+        **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace (e.g.
+            ``pendulum=PendulumParams(length=0.4)``).
+
+    Returns:
+        The result; a fall is a result (``fell`` true, data kept up to the fall), not an error.
+    """
+    start = time.perf_counter()
+    p = prepare(task, config, **model_overrides)
+    config, controller, target, plan = p.config, p.controller, p.target, p.plan
+    sim_dt = config.mpc.sim_dt
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
-    record = simulate(mj_model, controller, q0, target.p, steps, config.fall_angle_deg)
+    record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg)
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
-                           record.t.size * sim_dt, mpc_settings.factor * sim_dt)  # fmt: skip
+                           record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
     metrics = Metrics(pos, ang, window, **timing)
-    return RunResult(task, replace(config, mpc=replace(mpc_settings, problem=problem)),
-                     record, metrics, plan.solve_time if plan else 0.0, plan, record.fell,
-                     record.reason, time.perf_counter() - start,
-                     tuple(params.torque_limits))  # fmt: skip
+    return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
+                     record.fell, record.reason, time.perf_counter() - start,
+                     tuple(p.params.torque_limits))  # fmt: skip
