@@ -14,6 +14,7 @@
   <worldbody>
     <light pos="0 0 3.5" dir="0 0 -1" directional="true"/>
     <geom name="floor" size="0 0 0.05" type="plane" material="groundplane" contype="1" conaffinity="0"/>
-    <camera name="front" pos="2.2 -1.6 1.9" xyaxes="0.588 0.809 0 -0.290 0.211 0.934"/>
+    <camera name="front" pos="1.5 -1.5 2.1" mode="targetbody" target="pole" fovy="50"/>
+    <camera name="side" pos="0 -2.1 1.8" mode="targetbody" target="pole" fovy="50"/>
   </worldbody>
 </mujoco>
