@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import shlex
 import signal
 import sys
@@ -89,6 +90,8 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--scheduler", default=None,
                      help="Dask scheduler address (e.g. tcp://host:8786) instead of local."),
         click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed."),
+        click.option("--save-runs", is_flag=True,
+                     help="Also keep each run's folder (runs/KEY) with a page the report links."),
         click.option("--progress/--no-progress", default=True, show_default=True,
                      help="Progress bar on stderr."),
     ]  # fmt: skip
@@ -111,7 +114,7 @@ def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-_NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed")  # where, not what
+_NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed", "save_runs")  # where, not what
 
 
 def _command_line() -> str:
@@ -143,9 +146,9 @@ def _run(specs: list, o: dict[str, Any]) -> None:
         DaskExecutor,
         LocalExecutor,
         ResultStore,
+        execute,
         plan_sweep,
         run_sweep,
-        write_report,
     )
 
     if o["workers"] is not None and o["scheduler"] is not None:
@@ -162,7 +165,9 @@ def _run(specs: list, o: dict[str, Any]) -> None:
     try:
         with tqdm(total=len(plan.pending), disable=not o["progress"], file=sys.stderr,
                   unit="run", dynamic_ncols=True) as bar:  # fmt: skip
-            for record in run_sweep(plan, store, executor):
+            fn = (functools.partial(execute, save_root=str(store.root / "runs"))
+                  if o["save_runs"] else execute)  # fmt: skip
+            for record in run_sweep(plan, store, executor, fn):
                 counts[record["status"]] += 1
                 bar.set_postfix(counts, refresh=False)
                 bar.update()
@@ -172,6 +177,17 @@ def _run(specs: list, o: dict[str, Any]) -> None:
     finally:
         if isinstance(executor, DaskExecutor):
             executor.close()
+    _report(store)
+
+
+def _report(store) -> None:
+    from .experiments import write_report
+    from .viz import write_run_page
+
+    runs = store.root / "runs"
+    for folder in sorted(runs.iterdir()) if runs.is_dir() else ():
+        if (folder / "summary.json").is_file() and not (folder / "index.html").is_file():
+            write_run_page(folder)
     for path in write_report(store):
         click.echo(f"wrote {path}")
 
@@ -259,8 +275,7 @@ def sweep_claims(root: Path, out_file: Path | None) -> None:
 @_handle_errors
 def sweep_report(folder: Path) -> None:
     """Rebuild results.csv/.parquet, report.md and the heat maps of a results folder."""
-    from .experiments import ResultStore, write_report
+    from .experiments import ResultStore
 
-    for path in write_report(ResultStore(folder)):
-        click.echo(f"wrote {path}")
+    _report(ResultStore(folder))
 

@@ -297,6 +297,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
                      help="Write summary.json, run.npz and PNG plots here."),
         click.option("--no-plots", is_flag=True, help="With --out: skip the PNG plots."),
+        click.option("--video", is_flag=True, help="With --out: also render run.mp4."),
     ]  # fmt: skip
     for opt in reversed(opts):
         func = opt(func)
@@ -316,10 +317,13 @@ def _execute(
     fall_angle: float,
     out_dir: Path | None,
     no_plots: bool,
+    video: bool = False,
 ) -> None:
     from ._io import check_writable_dir
     from .control import MpcSettings, RunConfig, run, save_run
 
+    if video and out_dir is None:
+        raise click.UsageError("--video needs --out DIR")
     if out_dir is not None:
         check_writable_dir(out_dir)
     config = RunConfig(
@@ -355,8 +359,13 @@ def _execute(
     for name, value in rows:
         click.echo(f"{name:<{width}}  {value}")
     if out_dir is not None:
+        from .viz import render_run, write_run_page
+
         for path in save_run(result, out_dir, plots=not no_plots):
             click.echo(f"wrote {path}")
+        if video:
+            click.echo(f"wrote {render_run(out_dir)}")
+        click.echo(f"wrote {write_run_page(out_dir)}")
     if result.fell:
         click.get_current_context().exit(EXIT_FAILED)
 
@@ -555,8 +564,11 @@ def benchmark_speed(
 
 
 from ._cli_sweep import sweep  # noqa: E402  (needs main's helpers; registered last)
+from ._cli_viz import render, view  # noqa: E402
 
 main.add_command(sweep)
+main.add_command(render)
+main.add_command(view)
 
 if __name__ == "__main__":  # pragma: no cover
     sys.exit(main())

@@ -200,3 +200,17 @@ class UnreachableTargetError(InputError):
             f"target out of reach: at t = {time:.3f} s the task puts the tip {distance:.3f} m "
             f"from the first joint, and the arm with its pendulum reaches {reach:.3f} m"
         )
+
+
+class RenderError(PacroError):
+    """Offscreen rendering or video encoding is not available or failed.
+
+    Attributes:
+        backend: The OpenGL backend in use (``MUJOCO_GL``).
+        problem: What went wrong.
+    """
+
+    def __init__(self, backend: str, problem: str) -> None:
+        self.backend = backend
+        self.problem = problem
+        super().__init__(f"cannot render (MUJOCO_GL={backend}): {problem}")

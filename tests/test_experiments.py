@@ -306,3 +306,17 @@ def test_cli_sweep_paths_runs_a_short_circle(tmp_path):
     assert "## Paths" in (out / "report.md").read_text()
     bad = CliRunner().invoke(main, ["sweep", "paths", "--shape", "square", "--out", str(out)])
     assert bad.exit_code == 2 and "circle, spiral, figure-eight" in bad.output
+
+
+def test_saved_runs_get_pages_that_the_report_links(tmp_path):
+    out = tmp_path / "s"
+    result = CliRunner().invoke(main, ["sweep", "setpoints", "--controller", "mpc", "--config",
+                                       "rotated", "--task", "x,0.1,-1", "--horizon", "20",
+                                       "--factor", "4", "--duration", str(DURATION),
+                                       "--save-runs", "--no-progress", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    key = pd.read_csv(out / "results.csv")["key"][0]
+    assert (out / "runs" / key / "index.html").is_file()
+    assert f"(runs/{key}/index.html)" in (out / "report.md").read_text()
+    # --save-runs changes where, not what: the recorded command is the plain one
+    assert "--save-runs" not in (out / "commands.txt").read_text()

@@ -56,13 +56,18 @@ def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None) -
             "error": error, "fell": None, "wall_time_s": wall_time_s}  # fmt: skip
 
 
-def execute(spec: RunSpec) -> dict:
+def execute(spec: RunSpec, save_root: str | None = None) -> dict:
     """Run one spec in this process and return its record; never raises for a failing run.
 
     The run is the one ``pacro run-*`` makes from the same options, so its figures are
     bit-identical to a run alone.
+
+    Args:
+        spec: The run.
+        save_root: Also save the run's folder (``summary.json``, ``run.npz``) as
+            ``save_root/KEY``, as ``pacro run-* --out`` would.
     """
-    from ..control import run
+    from ..control import run, save_run
     from ..control.simulation import route_mujoco_warnings
 
     route_mujoco_warnings()
@@ -74,4 +79,6 @@ def execute(spec: RunSpec) -> dict:
         where = f" ({os.path.basename(tb.filename)}:{tb.lineno})" if tb else ""
         return failed_record(spec, f"{type(e).__name__}: {e}{where}",
                              time.perf_counter() - start)  # fmt: skip
+    if save_root is not None:
+        save_run(result, os.path.join(save_root, spec.key), plots=False)
     return ok_record(spec, result.summary())

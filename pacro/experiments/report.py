@@ -114,6 +114,13 @@ def heatmap_png(frame: pd.DataFrame, title: str) -> bytes:
     return buffer.getvalue()
 
 
+def run_links(frame: pd.DataFrame, root: Path) -> pd.DataFrame:
+    """The records with a ``run`` column linking each saved run's page (``runs/KEY``)."""
+    links = [f"[page](runs/{k}/index.html)" if (root / "runs" / k / "index.html").is_file()
+             else "" for k in frame["key"]]  # fmt: skip
+    return frame.assign(run=links)
+
+
 def _group_name(key: tuple) -> str:
     controller, strategy, preset, beta = key
     return f"{controller}_{strategy}_{preset}_beta{beta:g}"
@@ -165,6 +172,11 @@ def write_report(store: ResultStore) -> list[Path]:
             write_atomic(png, heatmap_png(sub, title))
             written.append(png)
             lines += [f"![{title}](figures/{png.name})", ""]
+    saved = run_links(frame, store.root)
+    if (saved["run"] != "").any():
+        cols = ["label", "configuration", "controller", "strategy", "horizon", "factor",
+                "status", "position_error_m", "run"]  # fmt: skip
+        lines += ["## Runs", "", _markdown(saved[saved["run"] != ""][cols]), ""]
     failed = frame[frame["status"] == "failed"]
     if not failed.empty:
         lines += ["## Failed runs", "",
