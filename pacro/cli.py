@@ -11,7 +11,7 @@ from typing import Any
 import click
 
 from ._cli_errors import EXIT_FAILED, _handle_errors
-from .models import MOUNTS, PRESETS, TORQUE_LIMITS, PendulumParams, generate, preset_params
+from .models import MOUNTS, PRESETS, TORQUE_LIMITS, generate, preset_params
 from .models import write_model_files as _write_model_files
 
 
@@ -54,30 +54,11 @@ def params_from_options(
     friction: str,
 ):
     """Build :class:`~pacro.models.WamParams` from the CLI model options."""
-    from dataclasses import replace
+    from .models import ModelOptions
 
-    from .models import IDENTIFIED_FRICTION
-
-    params = preset_params(preset, mount)
-    pend = params.pendulum
-    changes = {
-        k: v
-        for k, v in (
-            ("length", pendulum_length),
-            ("mass", pendulum_mass),
-            ("radius", pendulum_radius),
-        )
-        if v is not None
-    }
-    if changes:
-        params = replace(params, pendulum=PendulumParams(**{**pend.__dict__, **changes}))
-    if torque_limits:
-        params = replace(params, torque_limits=TORQUE_LIMITS[torque_limits])
-    if friction == "identified":
-        params = replace(
-            params, damping=IDENTIFIED_FRICTION["damping"], friction=IDENTIFIED_FRICTION["coulomb"]
-        )
-    return params  # fmt: skip
+    options = ModelOptions(pendulum_length, pendulum_mass, pendulum_radius, torque_limits,
+                           None if friction == "none" else friction)  # fmt: skip
+    return options.apply(preset_params(preset, mount))
 
 
 @main.command("build-models")

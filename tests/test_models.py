@@ -231,7 +231,7 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
     )
     assert result.exit_code == 2
     assert result.output.strip().splitlines() == [
-        "error: invalid pendulum.mass = -1.0: must be a finite number > 0"
+        "error: invalid pendulum_mass = -1.0: must be a finite number > 0"
     ]
     assert not (tmp_path / "x").exists()
     result = CliRunner().invoke(

@@ -12,6 +12,7 @@ from .loaders import (
     write_model_files,
 )
 from .mjcf import MjcfOptions, to_mjcf, to_scene_mjcf
+from .options import FRICTIONS, ModelOptions
 from .urdf import to_urdf
 from .wam import (
     ARM_JOINTS,
@@ -31,7 +32,9 @@ __all__ = [
     "ARM_JOINTS",
     "CONFIGURATIONS",
     "FRAMES",
+    "FRICTIONS",
     "IDENTIFIED_FRICTION",
+    "ModelOptions",
     "MOUNTS",
     "PENDULUM_JOINTS",
     "PRESETS",

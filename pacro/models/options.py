@@ -1,0 +1,68 @@
+"""User-level model options (those of ``pacro build-models``), applied to any preset."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+from ..exceptions import ParameterError, UnknownNameError
+from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
+
+FRICTIONS: tuple[str, ...] = ("none", "identified")
+
+
+@dataclass(frozen=True)
+class ModelOptions:
+    """Changes to a preset's model; ``None`` keeps the preset's value.
+
+    Attributes:
+        pendulum_length: Pendulum length [m].
+        pendulum_mass: Pendulum mass [kg].
+        pendulum_radius: Pendulum radius [m].
+        torque_limits: Source of the J1..J4 torque limits (a key of ``TORQUE_LIMITS``).
+        friction: ``"none"`` or ``"identified"`` (the lab's viscous and Coulomb friction).
+        armature: Rotor inertia added on each arm joint [kg m^2].
+    """
+
+    pendulum_length: float | None = None  # [m]
+    pendulum_mass: float | None = None  # [kg]
+    pendulum_radius: float | None = None  # [m]
+    torque_limits: str | None = None
+    friction: str | None = None
+    armature: float | None = None  # [kg m^2]
+
+    def __post_init__(self) -> None:
+        for name in ("pendulum_length", "pendulum_mass", "pendulum_radius"):
+            value = getattr(self, name)
+            if value is not None and not (math.isfinite(value) and value > 0):
+                raise ParameterError(name, value, "a finite number > 0")
+        if self.armature is not None and not (math.isfinite(self.armature)
+                                              and self.armature >= 0):  # fmt: skip
+            raise ParameterError("armature", self.armature, "a finite number >= 0 [kg m^2]")
+        if self.torque_limits is not None and self.torque_limits not in TORQUE_LIMITS:
+            raise UnknownNameError("torque limits", self.torque_limits, sorted(TORQUE_LIMITS))
+        if self.friction is not None and self.friction not in FRICTIONS:
+            raise UnknownNameError("friction", self.friction, FRICTIONS)
+
+    def apply(self, params: WamParams) -> WamParams:
+        """``params`` with these options applied."""
+        pend = params.pendulum
+        given = (("length", self.pendulum_length), ("mass", self.pendulum_mass),
+                 ("radius", self.pendulum_radius))  # fmt: skip
+        changes = {k: v for k, v in given if v is not None}
+        if changes:
+            params = replace(params, pendulum=PendulumParams(**{**pend.__dict__, **changes}))
+        if self.torque_limits is not None:
+            params = replace(params, torque_limits=TORQUE_LIMITS[self.torque_limits])
+        if self.friction == "identified":
+            params = replace(params, damping=IDENTIFIED_FRICTION["damping"],
+                             friction=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
+        elif self.friction == "none":
+            params = replace(params, damping=(0.0,) * 4, friction=(0.0,) * 4)
+        if self.armature is not None:
+            params = replace(params, armature=(float(self.armature),) * 4)
+        return params
+
+    def merged(self, other: ModelOptions) -> ModelOptions:
+        """These options with ``other``'s non-``None`` values on top."""
+        return replace(self, **{k: v for k, v in other.__dict__.items() if v is not None})
