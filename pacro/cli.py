@@ -11,6 +11,7 @@ from typing import Any
 import click
 
 from ._cli_errors import EXIT_FAILED, _handle_errors
+from ._cli_run_options import plant_options, run_extras
 from .models import MOUNTS, PRESETS, TORQUE_LIMITS, generate, preset_params
 from .models import write_model_files as _write_model_files
 
@@ -282,7 +283,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     ]  # fmt: skip
     for opt in reversed(opts):
         func = opt(func)
-    return func
+    return plant_options(func)
 
 
 def _execute(
@@ -299,6 +300,7 @@ def _execute(
     out_dir: Path | None,
     no_plots: bool,
     video: bool = False,
+    **extra: Any,
 ) -> None:
     from ._io import check_writable_dir
     from .control import MpcSettings, RunConfig, run, save_run
@@ -316,6 +318,7 @@ def _execute(
         ),
         duration=duration,
         fall_angle_deg=fall_angle,
+        **run_extras(extra),
     )
     result = run(task, config)
     m = result.metrics

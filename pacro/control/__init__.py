@@ -5,6 +5,7 @@ from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
 from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
 from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
 from .output import save_run
+from .plant import PUSH_BODIES, Disturbances, PlantSettings, Push, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings, upright_rotation
 from .run import CONTROLLERS, PreparedRun, RunConfig, RunResult, prepare, run
@@ -21,6 +22,11 @@ from .trajectories import (
 
 __all__ = [
     "ACTUATIONS",
+    "PUSH_BODIES",
+    "Disturbances",
+    "PlantSettings",
+    "Push",
+    "SensingSettings",
     "CONTROLLERS",
     "FALL_ANGLE_DEG",
     "SETPOINT_WINDOW",

@@ -51,6 +51,10 @@ def save_run(result: RunResult, out_dir: str | Path, plots: bool = True) -> list
         "t": rec.t, "q": rec.q, "v": rec.v, "tau": rec.tau, "tip": rec.tip,
         "tip_target": rec.tip_target, "angle_deg": rec.angle_deg, "pivot": rec.pivot,
     }  # fmt: skip
+    if rec.tau_applied is not None:
+        arrays["tau_applied"] = rec.tau_applied
+    if rec.push_force is not None and np.any(rec.push_force):
+        arrays["push_force"] = rec.push_force
     if result.preplan is not None:
         arrays["preplan_tip"] = result.preplan.tip.p
         arrays["preplan_angle_deg"] = result.preplan.angle_deg

@@ -10,9 +10,10 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
-from ..models import get_configuration, load_mujoco, load_pinocchio, preset_params
+from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, tracking_errors
 from .mpc import MpcController, MpcSettings
+from .plant import Disturbances, PlantSettings, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings
 from .simulation import FALL_ANGLE_DEG, SimulationRecord, simulate
@@ -44,6 +45,10 @@ class RunConfig:
             penalty smooths further), :meth:`CostWeights.tracking` for paths.
         duration: Simulated time [s] (a file task uses the file's duration).
         fall_angle_deg: Tilt that counts as a fall [deg].
+        model: Model options (pendulum, torque limits, friction) of planner and plant alike.
+        plant: How the simulated robot differs from the planner's model.
+        sensing: What the controller reads instead of MuJoCo's exact state.
+        disturbances: Actuation delay and pushes.
     """
 
     configuration: str = "rotated"
@@ -55,6 +60,10 @@ class RunConfig:
     preplan_weights: CostWeights | None = None
     duration: float = 6.0  # [s]
     fall_angle_deg: float = FALL_ANGLE_DEG  # [deg]
+    model: ModelOptions = field(default_factory=ModelOptions)
+    plant: PlantSettings = field(default_factory=PlantSettings)
+    sensing: SensingSettings = field(default_factory=SensingSettings)
+    disturbances: Disturbances = field(default_factory=Disturbances)
 
     def __post_init__(self) -> None:
         get_configuration(self.configuration)
@@ -176,9 +185,10 @@ class PreparedRun:
 
     Attributes:
         config: The settings, with the MPC settings actually used.
-        params: The model parameters.
+        params: The planner's model parameters.
+        plant_params: The plant's (equal to ``params`` without a mismatch).
         pin_model: Planner model (Pinocchio).
-        mj_model: Plant model (MuJoCo, robot only).
+        mj_model: Plant model (MuJoCo, robot only), generated from ``plant_params``.
         q0: Initial joint positions.
         target: Tip target per simulation step.
         controller: The controller, built once (``reset`` / ``step``).
@@ -187,6 +197,7 @@ class PreparedRun:
 
     config: RunConfig
     params: object
+    plant_params: object
     pin_model: object
     mj_model: object
     q0: np.ndarray
@@ -203,8 +214,9 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
     """
     config = config or RunConfig()
     conf = get_configuration(config.configuration)
-    params = preset_params(config.preset, conf.mount, **model_overrides)
-    pin_model, mj_model = load_pinocchio(params), load_mujoco(params)
+    params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
+    plant_params = params if config.plant.same_model else config.plant.apply(params)
+    pin_model, mj_model = load_pinocchio(params), load_mujoco(plant_params)
     sim_dt = float(mj_model.opt.timestep)
     mpc_settings = config.mpc
     if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
@@ -240,8 +252,8 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
     mpc_settings = replace(mpc_settings, problem=problem)
     controller = MpcController(factory, reference, mpc_settings, angle_profile=profile,
                                state_plan=states)  # fmt: skip
-    return PreparedRun(replace(config, mpc=mpc_settings), params, pin_model, mj_model, q0,
-                       target, controller, plan)  # fmt: skip
+    return PreparedRun(replace(config, mpc=mpc_settings), params, plant_params, pin_model,
+                       mj_model, q0, target, controller, plan)  # fmt: skip
 
 
 def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
@@ -261,7 +273,8 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
     config, controller, target, plan = p.config, p.controller, p.target, p.plan
     sim_dt = config.mpc.sim_dt
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
-    record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg)
+    record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg,
+                      config.plant, config.sensing, config.disturbances)  # fmt: skip
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip

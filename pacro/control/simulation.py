@@ -11,6 +11,7 @@ import mujoco
 import numpy as np
 
 from ..exceptions import ParameterError
+from .plant import Actuator, Disturbances, PlantSettings, Push, SensingSettings, Sensor
 
 log = logging.getLogger(__name__)
 
@@ -44,6 +45,8 @@ class SimulationRecord:
         angle_deg: Angle of the vector pivot -> tip with world z [deg].
         fell: Whether the run stopped on a fall or an instability.
         reason: Why it stopped early ("" if it completed).
+        tau_applied: Torques MuJoCo applied (after delay, scale and bias) [N m].
+        push_force: External force of the pushes at each step, world frame [N].
     """
 
     t: np.ndarray
@@ -56,6 +59,8 @@ class SimulationRecord:
     angle_deg: np.ndarray
     fell: bool
     reason: str
+    tau_applied: np.ndarray | None = None
+    push_force: np.ndarray | None = None
 
 
 def _log_warning(message: str) -> None:
@@ -80,9 +85,24 @@ def pendulum_angle_deg(pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
     return np.degrees(np.arctan2(np.hypot(d[:, 0], d[:, 1]), d[:, 2]))
 
 
+def _push_schedule(mj_model: mujoco.MjModel, pushes: tuple[Push, ...], steps: int
+                   ) -> list[tuple[int, int, int, np.ndarray, bool]]:  # fmt: skip
+    """(first step, end step, body id, force [N], at the tip) per push; sum F dt = impulse."""
+    dt = float(mj_model.opt.timestep)
+    out = []
+    for p in pushes:
+        first = int(round(p.time / dt))
+        n = max(1, int(round(p.duration / dt)))
+        body = mj_model.body("pendulum" if p.body == "tip" else "forearm_link").id
+        out.append((first, min(first + n, steps), body, p.impulse / (n * dt) * p.direction,
+                    p.body == "tip"))  # fmt: skip
+    return out
+
+
 def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
-             targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG
-             ) -> SimulationRecord:  # fmt: skip
+             targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG,
+             plant: PlantSettings | None = None, sensing: SensingSettings | None = None,
+             disturbances: Disturbances | None = None) -> SimulationRecord:  # fmt: skip
     """Run ``steps`` MuJoCo steps from rest at ``q0`` with the controller in the loop.
 
     Args:
@@ -92,6 +112,9 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         targets: Tip target per step (for the record), at least ``steps`` rows.
         steps: Number of simulation steps.
         fall_angle_deg: Tilt that ends the run as a fall.
+        plant: Torque scale and bias of the actuators (the model mismatch is in ``mj_model``).
+        sensing: What the controller reads instead of the exact state.
+        disturbances: Actuation delay and pushes.
 
     Returns:
         The record, truncated at the step where the pendulum fell or the state became
@@ -114,7 +137,18 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     tau = np.zeros((steps, nu))
     tip, pivot = np.zeros((steps, 3)), np.zeros((steps, 3))
     x = np.zeros(nq + nv)
-    controller.reset(np.concatenate([data.qpos, data.qvel]))
+    plant, sensing = plant or PlantSettings(), sensing or SensingSettings()
+    disturbances = disturbances or Disturbances()
+    sensor = None if sensing.exact else Sensor(sensing, nq, float(mj_model.opt.timestep))
+    actuator = Actuator(plant, disturbances.delay_steps, nu)
+    exact_actuation = actuator.exact and not actuator.delay
+    pushes = _push_schedule(mj_model, disturbances.pushes, steps)
+    tau_applied = np.zeros((steps, nu))
+    push_force = np.zeros((steps, 3))
+    x0 = np.concatenate([data.qpos, data.qvel])
+    if sensor is not None:
+        sensor.reset(x0)
+    controller.reset(x0)
     fell, reason, n = False, "", steps
     for k in range(steps):
         x[:nq], x[nq:] = data.qpos, data.qvel
@@ -127,12 +161,22 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         if angle > fall_angle_deg:
             fell, reason, n = True, f"pendulum fell ({angle:.1f} deg) at t = {t[k]:.3f} s", k + 1
             break
-        u = controller.step(x, float(t[k]))
+        u = controller.step(x if sensor is None else sensor.measure(x, k), float(t[k]))
         if not np.all(np.isfinite(u)):
             fell, reason, n = True, f"controller returned non-finite torques at t = {t[k]:.3f} s", k
             break
         tau[k] = u
-        data.ctrl[:] = u
+        applied = u if exact_actuation else actuator.apply(u)
+        tau_applied[k] = applied
+        data.ctrl[:] = applied
+        if pushes:
+            data.xfrc_applied[:] = 0.0
+            for first, end, body, force, at_tip in pushes:
+                if first <= k < end:
+                    arm = (tip[k] if at_tip else data.xipos[body]) - data.xipos[body]
+                    data.xfrc_applied[body, :3] += force
+                    data.xfrc_applied[body, 3:] += np.cross(arm, force)
+                    push_force[k] += force
         mujoco.mj_step(mj_model, data)
         if data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
             fell, reason, n = True, f"simulation unstable at t = {t[k]:.3f} s", k + 1
@@ -140,4 +184,5 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     sl = slice(0, n)
     return SimulationRecord(t[sl], q[sl], v[sl], tau[sl], tip[sl], pivot[sl],
                             targets[:steps][sl].copy(), pendulum_angle_deg(pivot[sl], tip[sl])
-                            if n else np.zeros(0), fell, reason)  # fmt: skip
+                            if n else np.zeros(0), fell, reason, tau_applied[sl],
+                            push_force[sl])  # fmt: skip

@@ -1,0 +1,97 @@
+"""Options of the ``run-*`` commands for the model, the plant, the sensors and disturbances."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import click
+
+_FLOAT = click.FloatRange(min=0, min_open=True)
+EXTRA_NAMES = (
+    "pendulum_length", "pendulum_mass", "pendulum_radius", "torque_limits", "friction",
+    "plant_pendulum_mass", "plant_pendulum_length", "plant_friction", "plant_armature",
+    "torque_scale", "torque_bias", "joint_noise", "encoder_resolution", "velocity_filter",
+    "pendulum_rate", "pendulum_latency", "seed", "delay_steps", "pushes",
+)  # fmt: skip
+
+
+def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Model options (planner and plant alike), plant mismatch, sensing, delay and pushes."""
+    from .models import FRICTIONS, TORQUE_LIMITS
+
+    opts = [
+        click.option("--pendulum-length", type=_FLOAT, default=None, help="Pendulum length [m]."),
+        click.option("--pendulum-mass", type=_FLOAT, default=None, help="Pendulum mass [kg]."),
+        click.option("--pendulum-radius", type=_FLOAT, default=None,
+                     help="Pendulum radius [m]."),
+        click.option("--torque-limits", type=click.Choice(sorted(TORQUE_LIMITS)), default=None,
+                     help="Source of the J1..J4 torque limits [default: the preset's]."),
+        click.option("--friction", type=click.Choice(FRICTIONS), default=None,
+                     help="Joint friction of planner and plant [default: the preset's]."),
+        click.option("--plant-pendulum-mass", type=float, default=None,
+                     help="Plant only: pendulum mass [kg]."),
+        click.option("--plant-pendulum-length", type=float, default=None,
+                     help="Plant only: pendulum length [m]."),
+        click.option("--plant-friction", default=None,
+                     help="Plant only: none or identified joint friction."),
+        click.option("--plant-armature", type=float, default=None,
+                     help="Plant only: rotor inertia per arm joint [kg m^2]."),
+        click.option("--torque-scale", type=float, default=1.0, show_default=True,
+                     help="Applied torque = scale x commanded + bias."),
+        click.option("--torque-bias", type=float, default=0.0, show_default=True,
+                     help="Torque offset on every arm joint [N m]."),
+        click.option("--joint-noise", type=float, default=0.0, show_default=True,
+                     help="Encoder noise (std) [rad]."),
+        click.option("--encoder-resolution", type=float, default=0.0, show_default=True,
+                     help="Encoder quantisation step [rad]."),
+        click.option("--velocity-filter", type=float, default=None,
+                     help="Velocities from positions, low-pass cutoff [Hz]."),
+        click.option("--pendulum-rate", type=float, default=None,
+                     help="Pendulum measured at this rate [Hz] (motion capture)."),
+        click.option("--pendulum-latency", type=float, default=0.0, show_default=True,
+                     help="Age of the pendulum measurement [s]."),
+        click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
+                     help="Seed of the sensor noise."),
+        click.option("--delay-steps", type=int, default=0, show_default=True,
+                     help="Torques applied this many 2 ms steps late."),
+        click.option("--push", "pushes", multiple=True, metavar="T,IMPULSE,AXIS[,BODY]",
+                     help="Impulse [N s] at time T [s] along x|y|z|-x|.. on tip|forearm "
+                          "(repeatable)."),
+    ]  # fmt: skip
+    for opt in reversed(opts):
+        func = opt(func)
+    return func
+
+
+def _push(value: str):
+    from .control import Push
+
+    parts = [p.strip() for p in value.split(",")]
+    if len(parts) not in (3, 4):
+        raise click.BadParameter(f"{value!r}: give TIME,IMPULSE,AXIS[,BODY], e.g. 1.0,0.2,x",
+                                 param_hint="--push")  # fmt: skip
+    try:
+        time, impulse = float(parts[0]), float(parts[1])
+    except ValueError:
+        raise click.BadParameter(f"{value!r}: TIME and IMPULSE are numbers",
+                                 param_hint="--push") from None  # fmt: skip
+    return Push(time, impulse, parts[2], *(parts[3:] or ["tip"]))
+
+
+def run_extras(o: dict[str, Any]) -> dict[str, Any]:
+    """The RunConfig fields from the options (validated by their dataclasses)."""
+    from .control import Disturbances, PlantSettings, SensingSettings
+    from .models import ModelOptions
+
+    return {
+        "model": ModelOptions(o["pendulum_length"], o["pendulum_mass"], o["pendulum_radius"],
+                              o["torque_limits"], o["friction"]),
+        "plant": PlantSettings(o["plant_pendulum_mass"], o["plant_pendulum_length"],
+                               o["plant_friction"], o["plant_armature"], o["torque_scale"],
+                               o["torque_bias"]),
+        "sensing": SensingSettings(o["joint_noise"], o["encoder_resolution"],
+                                   o["velocity_filter"], o["pendulum_rate"],
+                                   o["pendulum_latency"], o["seed"]),
+        "disturbances": Disturbances(o["delay_steps"], tuple(_push(p) for p in o["pushes"])),
+    }

@@ -1,0 +1,266 @@
+"""The plant as it differs from the planner: model mismatch, sensors, actuation and pushes.
+
+All default to the perfect twin of the planner (the report's setting). The plant's MuJoCo model
+is generated from :meth:`PlantSettings.apply`; the planner keeps its own parameters, so a
+mismatch is a difference between two parameter sets, never a branch inside the controller.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from ..exceptions import ParameterError, UnknownNameError
+from ..models import FRICTIONS, ModelOptions, WamParams
+
+PUSH_BODIES: tuple[str, ...] = ("tip", "forearm")
+_AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
+
+
+def _finite(name: str, value: float, low: float | None = None, strict: bool = False) -> None:
+    ok = math.isfinite(value) and (low is None or (value > low if strict else value >= low))
+    if not ok:
+        bound = "" if low is None else f" {'>' if strict else '>='} {low}"
+        raise ParameterError(name, value, f"a finite number{bound}")
+
+
+@dataclass(frozen=True)
+class PlantSettings:
+    """How the simulated robot differs from the planner's model (``None``: the same).
+
+    Attributes:
+        pendulum_mass: The plant's pendulum mass [kg].
+        pendulum_length: The plant's pendulum length [m].
+        friction: ``"none"`` or ``"identified"`` joint friction in the plant (MuJoCo damping and
+            frictionloss from the lab's identification).
+        armature: Rotor inertia on each arm joint of the plant [kg m^2].
+        torque_scale: Applied torque = scale x commanded + bias [-].
+        torque_bias: Torque offset on every arm joint [N m].
+    """
+
+    pendulum_mass: float | None = None  # [kg]
+    pendulum_length: float | None = None  # [m]
+    friction: str | None = None
+    armature: float | None = None  # [kg m^2]
+    torque_scale: float = 1.0  # [-]
+    torque_bias: float = 0.0  # [N m]
+
+    def __post_init__(self) -> None:
+        for name in ("pendulum_mass", "pendulum_length"):
+            value = getattr(self, name)
+            if value is not None:
+                _finite(name, value, 0.0, strict=True)
+        if self.armature is not None:
+            _finite("armature", self.armature, 0.0)
+        if self.friction is not None and self.friction not in FRICTIONS:
+            raise UnknownNameError("plant friction", self.friction, FRICTIONS)
+        _finite("torque_scale", self.torque_scale, 0.0, strict=True)
+        _finite("torque_bias", self.torque_bias)
+
+    @property
+    def same_model(self) -> bool:
+        """The plant's model is the planner's."""
+        return all(v is None for v in (self.pendulum_mass, self.pendulum_length, self.friction,
+                                       self.armature))  # fmt: skip
+
+    @property
+    def exact_actuation(self) -> bool:
+        """Torques are applied as commanded."""
+        return self.torque_scale == 1.0 and self.torque_bias == 0.0
+
+    def apply(self, planner: WamParams) -> WamParams:
+        """The plant's parameters: the planner's with this mismatch."""
+        options = ModelOptions(pendulum_length=self.pendulum_length,
+                               pendulum_mass=self.pendulum_mass, friction=self.friction,
+                               armature=self.armature)  # fmt: skip
+        return options.apply(planner)
+
+
+@dataclass(frozen=True)
+class SensingSettings:
+    """What the controller sees instead of MuJoCo's state (defaults: the exact state).
+
+    Attributes:
+        joint_noise: Gaussian noise on every joint position reading [rad] (std).
+        encoder_resolution: Joint positions are quantised to this step [rad] (0: none).
+        velocity_filter_hz: Velocities estimated from the measured positions by finite
+            differences and a first-order low-pass at this cutoff [Hz] (``None``: MuJoCo's).
+        pendulum_rate_hz: The pendulum angles come from a motion-capture-like measurement at
+            this rate [Hz], held in between; its velocities are differences of samples
+            (``None``: every step).
+        pendulum_latency_s: Age of the pendulum measurement [s].
+        seed: Seed of the noise.
+    """
+
+    joint_noise: float = 0.0  # [rad]
+    encoder_resolution: float = 0.0  # [rad]
+    velocity_filter_hz: float | None = None  # [Hz]
+    pendulum_rate_hz: float | None = None  # [Hz]
+    pendulum_latency_s: float = 0.0  # [s]
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        _finite("joint_noise", self.joint_noise, 0.0)
+        _finite("encoder_resolution", self.encoder_resolution, 0.0)
+        _finite("pendulum_latency_s", self.pendulum_latency_s, 0.0)
+        for name in ("velocity_filter_hz", "pendulum_rate_hz"):
+            value = getattr(self, name)
+            if value is not None:
+                _finite(name, value, 0.0, strict=True)
+        if not (isinstance(self.seed, int) and self.seed >= 0):
+            raise ParameterError("seed", self.seed, "an integer >= 0")
+
+    @property
+    def exact(self) -> bool:
+        """The controller sees MuJoCo's state."""
+        return replace(self, seed=0) == SensingSettings()
+
+
+@dataclass(frozen=True)
+class Push:
+    """An impulse on the robot: a constant force over ``duration`` seconds.
+
+    Attributes:
+        time: Start [s].
+        impulse: Force x duration [N s].
+        axis: World direction ``x``, ``y``, ``z`` (``-x`` ...).
+        body: ``"tip"`` (at the pendulum tip) or ``"forearm"`` (at its centre of mass).
+        duration: How long the force acts [s].
+    """
+
+    time: float  # [s]
+    impulse: float  # [N s]
+    axis: str = "x"
+    body: str = "tip"
+    duration: float = 0.01  # [s]
+
+    def __post_init__(self) -> None:
+        _finite("push time", self.time, 0.0)
+        _finite("push impulse", self.impulse)
+        _finite("push duration", self.duration, 0.0, strict=True)
+        if self.axis.lstrip("+-") not in _AXES:
+            raise UnknownNameError("push axis", self.axis, ("x", "y", "z", "-x", "-y", "-z"))
+        if self.body not in PUSH_BODIES:
+            raise UnknownNameError("push body", self.body, PUSH_BODIES)
+
+    @property
+    def direction(self) -> np.ndarray:
+        """Unit vector of the force."""
+        sign = -1.0 if self.axis.startswith("-") else 1.0
+        return sign * np.array(_AXES[self.axis.lstrip("+-")])
+
+
+@dataclass(frozen=True)
+class Disturbances:
+    """Delay and pushes.
+
+    Attributes:
+        delay_steps: Torques are applied this many simulation steps after they are computed
+            (the first command is held until then).
+        pushes: Impulses during the run.
+    """
+
+    delay_steps: int = 0
+    pushes: tuple[Push, ...] = ()
+
+    def __post_init__(self) -> None:
+        if not (isinstance(self.delay_steps, int) and self.delay_steps >= 0):
+            raise ParameterError("delay_steps", self.delay_steps, "an integer >= 0")
+
+
+class Sensor:
+    """Turns MuJoCo's state into what the controller reads (built once; reuses its arrays).
+
+    Args:
+        settings: Noise, filters, pendulum measurement.
+        nq: Joint count (the last two are the pendulum hinges).
+        dt: Simulation step [s].
+    """
+
+    def __init__(self, settings: SensingSettings, nq: int, dt: float) -> None:
+        self.s = settings
+        self.nq, self.dt = nq, dt
+        self.pend = slice(nq - 2, nq)
+        self._out = np.zeros(2 * nq)
+        self._q_prev = np.zeros(nq)
+        self._v_filt = np.zeros(nq)
+        self._alpha = (1.0 if settings.velocity_filter_hz is None else
+                       dt / (dt + 1.0 / (2 * math.pi * settings.velocity_filter_hz)))  # fmt: skip
+        rate = settings.pendulum_rate_hz
+        self._period = 1 if rate is None else max(1, int(round(1.0 / (rate * dt))))
+        self._lag = int(round(settings.pendulum_latency_s / dt))
+        self._history: deque = deque(maxlen=self._lag + 1)
+        self._pend_q = np.zeros(2)
+        self._pend_v = np.zeros(2)
+        self._rng = np.random.default_rng(settings.seed)
+
+    def reset(self, x0: np.ndarray) -> None:
+        """Start at rest at ``x0``."""
+        self._rng = np.random.default_rng(self.s.seed)
+        self._q_prev[:] = x0[: self.nq]
+        self._v_filt[:] = 0.0
+        self._history.clear()
+        self._pend_q[:] = x0[self.pend]
+        self._pend_v[:] = 0.0
+
+    def measure(self, x: np.ndarray, k: int) -> np.ndarray:
+        """The measured state at step ``k`` (the returned array is reused)."""
+        nq, s, out = self.nq, self.s, self._out
+        q, v = out[:nq], out[nq:]
+        q[:] = x[:nq]
+        v[:] = x[nq:]
+        if s.joint_noise > 0:
+            q += self._rng.normal(0.0, s.joint_noise, nq)
+        if s.encoder_resolution > 0:
+            np.round(q / s.encoder_resolution, out=q)
+            q *= s.encoder_resolution
+        if s.velocity_filter_hz is not None:
+            raw = (q - self._q_prev) / self.dt if k > 0 else np.zeros(nq)
+            self._v_filt += self._alpha * (raw - self._v_filt)
+            self._q_prev[:] = q
+            v[:] = self._v_filt
+        if s.pendulum_rate_hz is not None or self._lag > 0:
+            self._history.append((x[self.pend].copy(), x[nq:][self.pend].copy()))
+            if k % self._period == 0:
+                old_q, old_v = self._history[0]
+                if s.pendulum_rate_hz is not None and k > 0:
+                    self._pend_v[:] = (old_q - self._pend_q) / (self._period * self.dt)
+                else:
+                    self._pend_v[:] = old_v
+                self._pend_q[:] = old_q
+            q[self.pend] = self._pend_q
+            v[self.pend] = self._pend_v
+        return out
+
+
+class Actuator:
+    """Commanded -> applied torques: delay, then scale and bias (built once)."""
+
+    def __init__(self, plant: PlantSettings, delay_steps: int, nu: int) -> None:
+        self.scale, self.bias = plant.torque_scale, plant.torque_bias
+        self.exact = plant.exact_actuation
+        self.delay = delay_steps
+        self._queue: deque = deque(maxlen=delay_steps + 1)
+        self._out = np.zeros(nu)
+
+    def reset(self) -> None:
+        """Forget queued commands."""
+        self._queue.clear()
+
+    def apply(self, u: np.ndarray) -> np.ndarray:
+        """The torque applied now, given the command computed now (array reused)."""
+        if self.delay:
+            if not self._queue:  # hold the first command until the delayed ones arrive
+                for _ in range(self.delay):
+                    self._queue.append(u.copy())
+            self._queue.append(u.copy())
+            u = self._queue[0]
+        if self.exact:
+            self._out[:] = u
+        else:
+            np.multiply(u, self.scale, out=self._out)
+            self._out += self.bias
+        return self._out
