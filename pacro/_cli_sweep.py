@@ -258,6 +258,69 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
     _run(specs, o)
 
 
+@sweep.command("robustness")
+@click.option("--strategy", "strategies", default="fast", show_default=True,
+              help="List of fast, baseline.")
+@click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
+              show_default=True, help="Simulated time of each run [s].")
+@click.option("--push-max", type=click.FloatRange(min=0, min_open=True), default=0.4,
+              show_default=True, help="Upper end of the push bisection [N s].")
+@click.option("--push-iterations", type=click.IntRange(0, 20), default=6, show_default=True,
+              help="Bisection steps per task and direction (0: no pushes).")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Results folder (a rerun resumes it).")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Local processes [default: cores].")
+@click.option("--progress/--no-progress", default=True, show_default=True)
+@_handle_errors
+def sweep_robustness(strategies: str, duration: float, push_max: float, push_iterations: int,
+                     out_dir: Path, workers: int | None, progress: bool) -> None:  # fmt: skip
+    """Friction, pendulum mass/length errors, noise, delay, measurement rate/latency, pushes."""
+    from tqdm import tqdm
+
+    from ._io import write_atomic
+    from .control import STRATEGIES
+    from .experiments import (
+        LocalExecutor,
+        PushResult,
+        ResultStore,
+        plan_sweep,
+        push_search,
+        robustness_grid,
+        robustness_markdown,
+        robustness_tables,
+        run_sweep,
+    )
+
+    chosen = _choices(strategies, "--strategy", STRATEGIES)
+    store = ResultStore(out_dir)
+    plan = plan_sweep(robustness_grid(chosen, duration), store)
+    executor = LocalExecutor(workers)
+    store.add_command(_command_line())
+    click.echo(f"{len(plan.specs)} runs, {plan.skipped} already recorded, then the push "
+               f"search ({push_iterations} bisection steps)", err=True)  # fmt: skip
+    signal.signal(signal.SIGTERM, _interrupt)
+    pushes: list[PushResult] = []
+    try:
+        with tqdm(total=len(plan.pending), disable=not progress, file=sys.stderr,
+                  unit="run") as bar:  # fmt: skip
+            for _ in run_sweep(plan, store, executor):
+                bar.update()
+        if push_iterations:
+            for item in push_search(store, executor, chosen, duration, push_max,
+                                    push_iterations):  # fmt: skip
+                if isinstance(item, PushResult):
+                    pushes.append(item)
+    except KeyboardInterrupt:
+        click.echo(f"interrupted: rerun the same command to resume ({store.root})", err=True)
+        click.get_current_context().exit(130)
+    tables = robustness_tables(store.load(), pushes)
+    page = store.root / "README.md"
+    write_atomic(page, robustness_markdown(tables, store.commands()) + "\n")
+    _report(store)
+    click.echo(f"wrote {page}")
+
+
 @sweep.command("claims")
 @click.argument("root", type=click.Path(file_okay=False, path_type=Path))
 @click.option("--out", "out_file", type=click.Path(dir_okay=False, path_type=Path),

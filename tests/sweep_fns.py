@@ -20,3 +20,12 @@ def segfaulting(spec):
     if spec.direction == FAIL_DIRECTION:
         os.kill(os.getpid(), signal.SIGSEGV)
     return execute(spec)
+
+
+def push_threshold(spec):
+    """No simulation: a pendulum that falls above 0.13 N s along +x and 0.05 N s otherwise."""
+    limit = 0.13 if spec.push_axis == "x" else 0.05
+    fell = spec.push_impulse > limit
+    return {**spec.grid_keys(), "key": spec.key, "label": spec.label,
+            "status": "fell" if fell else "ok", "error": "", "fell": fell,
+            "position_error_m": 1e-3, "angle_error_deg": 0.1}

@@ -320,3 +320,35 @@ def test_saved_runs_get_pages_that_the_report_links(tmp_path):
     assert f"(runs/{key}/index.html)" in (out / "report.md").read_text()
     # --save-runs changes where, not what: the recorded command is the plain one
     assert "--save-runs" not in (out / "commands.txt").read_text()
+
+
+def test_robustness_grid_varies_one_factor_at_a_time():
+    from pacro.experiments import BASE_TASKS, robustness_grid
+    from pacro.experiments.robustness import factor_of
+
+    grid = robustness_grid()
+    assert len(grid) == len(BASE_TASKS) * 34 and len({s.key for s in grid}) == len(grid)
+    factors = [factor_of(s.grid_keys()) for s in grid]
+    assert factors.count(("nominal", "")) == len(BASE_TASKS)
+    assert ("plant_pendulum_mass", 0.4) in factors and ("delay_steps", 4) in factors
+    heavy = next(s for s in grid if s.plant_pendulum_mass == 0.6)
+    config = heavy.run_config()
+    assert config.plant.pendulum_mass == 0.6 and config.model.pendulum_mass is None
+
+
+def test_push_search_bisects_the_largest_recovered_impulse(tmp_path):
+    from pacro.experiments import PushResult, push_search
+
+    store = ResultStore(tmp_path)
+    store.check_writable()
+    results = [r for r in push_search(store, LocalExecutor(2), high=0.4, iterations=7,
+                                      fn=sweep_fns.push_threshold)  # fmt: skip
+               if isinstance(r, PushResult)]
+    assert len(results) == 4 * 4  # tasks x directions
+    for r in results:
+        limit = 0.13 if r.axis == "x" else 0.05
+        assert r.recovered <= limit < r.failed and r.failed - r.recovered <= 0.4 / 2**7 + 1e-9
+    # a rerun finds every bisection step recorded and runs nothing new
+    again = list(push_search(store, LocalExecutor(2), high=0.4, iterations=7,
+                             fn=sweep_fns.push_threshold))  # fmt: skip
+    assert all(isinstance(r, PushResult) for r in again)

@@ -15,12 +15,21 @@ from .grid import (
 )
 from .record import STATUSES, execute, failed_record, flatten, ok_record
 from .report import cell_table, falls_table, heatmap_png, write_report
+from .robustness import (
+    BASE_TASKS,
+    PushResult,
+    push_search,
+    robustness_grid,
+    robustness_markdown,
+    robustness_tables,
+)
 from .store import ResultStore
 from .sweep import SweepPlan, plan_sweep, run_sweep
 
 __all__ = [
     "PATH_SHAPES",
     "PLANES",
+    "BASE_TASKS",
     "REPORT_FACTORS",
     "REPORT_HORIZONS",
     "REPORT_SETPOINTS",
@@ -32,6 +41,11 @@ __all__ = [
     "ResultStore",
     "RunSpec",
     "SweepPlan",
+    "PushResult",
+    "push_search",
+    "robustness_grid",
+    "robustness_markdown",
+    "robustness_tables",
     "Claim",
     "check_claims",
     "load_all",

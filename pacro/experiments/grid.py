@@ -13,9 +13,13 @@ from ..control import (
     CONTROLLERS,
     STRATEGIES,
     CircleTask,
+    Disturbances,
     FigureEightTask,
     MpcSettings,
+    PlantSettings,
+    Push,
     RunConfig,
+    SensingSettings,
     SetpointTask,
     SpiralTask,
     Task,
@@ -63,6 +67,16 @@ class RunSpec:
         radius: Path: radius (figure eight: half width) [m].
         revolutions: Path: revolutions (loops) over the run; the sign sets the direction.
         height: Spiral: peak height at half time [m].
+        plant_pendulum_mass: Plant only: pendulum mass [kg] (``None``: the planner's).
+        plant_pendulum_length: Plant only: pendulum length [m].
+        plant_friction: Plant only: ``none`` or ``identified`` joint friction.
+        joint_noise: Encoder noise (std) [rad].
+        pendulum_rate_hz: Pendulum measured at this rate [Hz] (``None``: every step).
+        pendulum_latency_s: Age of the pendulum measurement [s].
+        delay_steps: Torques applied this many simulation steps late.
+        push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
+        push_axis: Its world direction.
+        push_time: When [s].
     """
 
     task: str = "setpoint"
@@ -81,6 +95,16 @@ class RunSpec:
     radius: float | None = None  # [m]
     revolutions: int | None = None
     height: float | None = None  # [m]
+    plant_pendulum_mass: float | None = None  # [kg]
+    plant_pendulum_length: float | None = None  # [m]
+    plant_friction: str | None = None
+    joint_noise: float = 0.0  # [rad]
+    pendulum_rate_hz: float | None = None  # [Hz]
+    pendulum_latency_s: float = 0.0  # [s]
+    delay_steps: int = 0
+    push_impulse: float = 0.0  # [N s]
+    push_axis: str = "x"
+    push_time: float = 1.0  # [s]
 
     def __post_init__(self) -> None:
         for name, value, choices in (
@@ -96,11 +120,20 @@ class RunSpec:
             raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
         self.mpc_settings()  # horizon, factor and beta are checked where they are defined
         self.build_task()
+        self.run_config()  # plant, sensing and disturbances are checked where defined
 
     @property
     def key(self) -> str:
-        """Stable identifier of the settings (the record's file name)."""
-        text = json.dumps(asdict(self), sort_keys=True)
+        """Stable identifier of the settings (the record's file name).
+
+        Fields added after the first sweeps count only where they differ from their default,
+        so a run keeps its key (and its record) when a later version adds settings.
+        """
+        values = asdict(self)
+        for name, default in _LATER_FIELDS.items():
+            if values[name] == default:
+                del values[name]
+        text = json.dumps(values, sort_keys=True)
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     @property
@@ -140,9 +173,24 @@ class RunSpec:
 
     def run_config(self) -> RunConfig:
         """The run settings, exactly as ``pacro run-*`` builds them from the same options."""
+        pushes = (Push(self.push_time, self.push_impulse, self.push_axis),) \
+            if self.push_impulse else ()  # fmt: skip
         return RunConfig(configuration=self.configuration, preset=self.preset,
                          controller=self.controller, mpc=self.mpc_settings(),
-                         duration=self.duration)  # fmt: skip
+                         duration=self.duration,
+                         plant=PlantSettings(self.plant_pendulum_mass,
+                                             self.plant_pendulum_length, self.plant_friction),
+                         sensing=SensingSettings(joint_noise=self.joint_noise,
+                                                 pendulum_rate_hz=self.pendulum_rate_hz,
+                                                 pendulum_latency_s=self.pendulum_latency_s),
+                         disturbances=Disturbances(self.delay_steps, pushes))  # fmt: skip
+
+
+_LATER_FIELDS = {
+    "plant_pendulum_mass": None, "plant_pendulum_length": None, "plant_friction": None,
+    "joint_noise": 0.0, "pendulum_rate_hz": None, "pendulum_latency_s": 0.0, "delay_steps": 0,
+    "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0,
+}  # fmt: skip
 
 
 def _product(**axes: Sequence) -> Iterable[dict]:
