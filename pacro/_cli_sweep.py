@@ -314,7 +314,11 @@ def sweep_robustness(strategies: str, duration: float, push_max: float, push_ite
     except KeyboardInterrupt:
         click.echo(f"interrupted: rerun the same command to resume ({store.root})", err=True)
         click.get_current_context().exit(130)
-    tables = robustness_tables(store.load(), pushes)
+    from .experiments.robustness import robustness_png
+
+    frame = store.load()
+    tables = robustness_tables(frame, pushes)
+    write_atomic(store.root / "figures" / "mismatch.png", robustness_png(frame))
     page = store.root / "README.md"
     write_atomic(page, robustness_markdown(tables, store.commands()) + "\n")
     _report(store)

@@ -327,10 +327,11 @@ def test_robustness_grid_varies_one_factor_at_a_time():
     from pacro.experiments.robustness import factor_of
 
     grid = robustness_grid()
-    assert len(grid) == len(BASE_TASKS) * 34 and len({s.key for s in grid}) == len(grid)
+    assert len(grid) == len(BASE_TASKS) * 34 + 4 and len({s.key for s in grid}) == len(grid)
     factors = [factor_of(s.grid_keys()) for s in grid]
     assert factors.count(("nominal", "")) == len(BASE_TASKS)
     assert ("plant_pendulum_mass", 0.4) in factors and ("delay_steps", 4) in factors
+    assert factors.count(("plant_friction+plant_pendulum_mass", "identified, 0.55")) == 2
     heavy = next(s for s in grid if s.plant_pendulum_mass == 0.6)
     config = heavy.run_config()
     assert config.plant.pendulum_mass == 0.6 and config.model.pendulum_mass is None

@@ -65,17 +65,26 @@ def robustness_grid(strategies: Sequence[str] = ("fast",), duration: float = 6.0
             specs.append(replace(base, plant_pendulum_length=round(length * (1 + d), 6)))
         for name, levels in FACTORS.items():
             specs += [replace(base, **{name: level}) for level in levels]
+        if base.controller == "pmpc" and base.task in ("setpoint", "circle"):
+            # the goal of the robustness issue: identified friction and a +-10 % pendulum mass
+            specs += [replace(base, plant_friction="identified",
+                              plant_pendulum_mass=round(mass * f, 6)) for f in (0.9, 1.1)]
     return specs
 
 
 def factor_of(record: dict) -> tuple[str, object]:
-    """(factor, level) of a robustness record: the one setting that differs ('nominal')."""
+    """(factor, level) of a robustness record: the settings that differ ('nominal': none)."""
     defaults = {f.name: f.default for f in fields(RunSpec)}
+    found = []
     for name in FACTOR_NAMES:
         value = record.get(name)
         if value is not None and value == value and value != defaults[name]:
-            return name, value
-    return "nominal", ""
+            found.append((name, value))
+    if not found:
+        return "nominal", ""
+    if len(found) == 1:
+        return found[0]
+    return "+".join(n for n, _ in found), ", ".join(str(v) for _, v in found)
 
 
 @dataclass(frozen=True)
@@ -147,7 +156,13 @@ def robustness_tables(frame: pd.DataFrame, pushes: list[PushResult] | None = Non
     delay = static[(static["factor"].isin(["delay_steps", "nominal"]))]
     survived = delay[delay["ok"]].assign(delay=lambda d: d["delay_steps"].fillna(0))
     largest = survived.groupby(keys)["delay"].max().rename("largest delay survived [steps]")
-    tables = {"per_factor": per_factor, "levels": levels, "delay": largest.reset_index()}
+    goal = static[static["factor"] == "plant_friction+plant_pendulum_mass"]
+    report = {"setpoint": 7.065e-3, "circle": 6.32e-3}  # Tables III and IV
+    goal = goal.assign(**{"report error [m]": goal["task"].map(report)})
+    goal = goal.assign(met=goal["ok"] & (goal["position_error_m"] <= goal["report error [m]"]))
+    tables = {"per_factor": per_factor, "levels": levels, "delay": largest.reset_index(),
+              "goal": goal[[*keys, "level", "status", "position_error_m", "report error [m]",
+                            "met"]]}  # fmt: skip
     if pushes:
         tables["pushes"] = pd.DataFrame([{
             "label": p.base.label, "controller": p.base.controller, "strategy": p.base.strategy,
@@ -165,6 +180,10 @@ def robustness_markdown(tables: dict[str, pd.DataFrame], commands: list[str]) ->
              "plant-only mismatches: the planner keeps the nominal 0.5 kg, 0.3 m pendulum "
              "and no friction. Errors: setpoints over the last 0.6 s, paths over the whole run.",
              "", "## Success per factor", "", tables["per_factor"].to_markdown(**fmt), "",
+             "![position error against the plant's pendulum error](figures/mismatch.png)", "",
+             "## Goal: identified friction and a +-10 % pendulum mass", "",
+             "No fall, and a position error within the report's Table III / IV values.", "",
+             tables["goal"].to_markdown(**fmt), "",
              "## Largest actuation delay survived", "", tables["delay"].to_markdown(**fmt), ""]
     if "pushes" in tables:
         lines += ["## Largest tip push recovered (bisection)", "",
@@ -172,3 +191,43 @@ def robustness_markdown(tables: dict[str, pd.DataFrame], commands: list[str]) ->
                   tables["pushes"].to_markdown(**fmt), ""]
     lines += ["## Every level", "", tables["levels"].to_markdown(**fmt), ""]
     return "\n".join(lines)
+
+
+def robustness_png(frame: pd.DataFrame, mass: float = 0.5, length: float = 0.3) -> bytes:
+    """Position error against the plant's pendulum mass and length error, per task (x: fell)."""
+    import io
+
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4), layout="constrained", sharey=True)
+    for ax, (name, nominal, title) in zip(axes, (("plant_pendulum_mass", mass, "mass"),
+                                                 ("plant_pendulum_length", length, "length")),
+                                          strict=True):  # fmt: skip
+        for (label, controller, strategy), sub in frame.groupby(["label", "controller",
+                                                                 "strategy"]):  # fmt: skip
+            values = sub[name] if name in sub else pd.Series(dtype=float)
+            nominal_rows = sub[values.isna()] if len(values) else sub.iloc[:0]
+            part = sub[values.notna()] if len(values) else sub.iloc[:0]
+            part = part[[factor_of(r)[0] == name for r in part.to_dict("records")]]
+            base = nominal_rows[[factor_of(r)[0] == "nominal"
+                                 for r in nominal_rows.to_dict("records")]]  # fmt: skip
+            x = list(100 * (part[name] / nominal - 1)) + [0.0] * len(base)
+            y = list(part["position_error_m"]) + list(base["position_error_m"])
+            ok = list(part["status"] == "ok") + list(base["status"] == "ok")
+            order = sorted(range(len(x)), key=x.__getitem__)
+            line = ax.plot([x[i] for i in order], [y[i] for i in order], marker="o",
+                           label=f"{controller} {label} ({strategy})")[0]  # fmt: skip
+            ax.plot([x[i] for i in order if not ok[i]], [y[i] for i in order if not ok[i]],
+                    "x", color=line.get_color(), markersize=10)  # fmt: skip
+        ax.set_xlabel(f"plant pendulum {title} error [%]")
+        ax.set_yscale("log")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("position error [m] (x: fell)")
+    axes[1].legend(fontsize=7)
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=90)
+    plt.close(fig)
+    return buffer.getvalue()
