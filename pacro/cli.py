@@ -337,6 +337,10 @@ def _execute(
         ("iterations per solve", f"{m.iterations_mean:.2f}"),
         ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),
         ("real-time factor", f"{m.real_time_factor:.2f}"),
+        ("torque rate J1..J4", " / ".join(f"{v:.3g}" for v in m.torque_rate_nm)
+         + " N m per step (mean |delta tau|)"),
+        ("torque saturation J1..J4", " / ".join(f"{100 * v:.2g} %" for v in
+                                                m.torque_saturation) + " of steps"),
         ("preplan time (offline)", f"{result.preplan_time_s:.3f} s"),
     ]  # fmt: skip
     width = max(len(r[0]) for r in rows)

@@ -526,3 +526,17 @@ def test_run_refuses_unwritable_out_and_unreachable_targets_up_front(tmp_path):
 
     with pytest.raises(UnreachableTargetError, match="reaches 1.259 m"):
         run(CircleTask(radius=0.8), RunConfig(duration=0.2))
+
+
+def test_torque_smoothness_metrics():
+    from pacro.control.metrics import torque_metrics
+
+    tau = np.array([[0.0, 40.0], [1.0, 40.0], [3.0, -40.0], [3.0, 10.0]])
+    rate, saturation = torque_metrics(tau, np.array([150.0, 40.0]))
+    assert rate == pytest.approx((1.0, (0 + 80 + 50) / 3))
+    assert saturation == pytest.approx((0.0, 0.75))
+    result = run(SetpointTask("x", 0.1, -1), RunConfig(duration=0.2))
+    summary = result.summary()
+    assert len(summary["torque_rate_nm"]) == 4 and len(summary["torque_saturation"]) == 4
+    expected = np.abs(np.diff(result.record.tau, axis=0)).mean(axis=0)
+    assert np.allclose(summary["torque_rate_nm"], expected)

@@ -28,6 +28,8 @@ class Metrics:
         iterations_mean: Mean solver iterations per solve.
         deadline_s: Control period (factor x sim dt) [s].
         deadline_misses: Solves slower than the control period.
+        torque_rate_nm: Mean |tau[k+1] - tau[k]| per simulation step, per arm joint [N m].
+        torque_saturation: Fraction of steps with the torque at its limit, per arm joint [-].
     """
 
     position_error_m: float
@@ -42,6 +44,8 @@ class Metrics:
     iterations_mean: float
     deadline_s: float
     deadline_misses: int
+    torque_rate_nm: tuple[float, ...] = ()
+    torque_saturation: tuple[float, ...] = ()
 
 
 def tracking_errors(tip: np.ndarray, target: np.ndarray, angle_deg: np.ndarray, kind: str,
@@ -81,3 +85,26 @@ def solve_metrics(times: list[float], iterations: list[int], simulated_s: float,
         "deadline_s": deadline_s,
         "deadline_misses": int(np.count_nonzero(t > deadline_s)),
     }
+
+
+def torque_metrics(tau: np.ndarray, limits: np.ndarray, rtol: float = 1e-6
+                   ) -> tuple[tuple[float, ...], tuple[float, ...]]:  # fmt: skip
+    """Smoothness of the applied torques: mean |delta tau| per step and time at the limit.
+
+    Args:
+        tau: Torques, one row per simulation step [N m].
+        limits: Torque limit per joint [N m].
+        rtol: A torque within ``rtol`` of its limit counts as saturated.
+
+    Returns:
+        (mean absolute change per step, fraction of steps saturated), per joint.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if tau.shape[0] == 0:
+        nan = (math.nan,) * tau.shape[1]
+        return nan, nan
+    rate = np.abs(np.diff(tau, axis=0)).mean(axis=0) if tau.shape[0] > 1 else \
+        np.zeros(tau.shape[1])  # fmt: skip
+    limits = np.asarray(limits, dtype=float)
+    saturated = (np.abs(tau) >= limits * (1 - rtol)).mean(axis=0)
+    return tuple(float(v) for v in rate), tuple(float(v) for v in saturated)

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
-from .metrics import Metrics, solve_metrics, tracking_errors
+from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
 from .mpc import MpcController, MpcSettings
 from .plant import Disturbances, PlantSettings, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
@@ -278,7 +278,9 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
-    metrics = Metrics(pos, ang, window, **timing)
+    rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
+    metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
+                      torque_saturation=saturation)  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

@@ -18,6 +18,10 @@ STATUSES: tuple[str, ...] = ("ok", "fell", "failed")
 (a result, data kept); ``failed``: the run raised or its worker process died."""
 
 
+PER_JOINT = ("torque_rate_nm", "torque_saturation")
+"""Per-joint metrics written as one column per joint."""
+
+
 def _plain(value: Any) -> Any:
     """A JSON- and Parquet-friendly scalar: NaN/inf become None, sequences become JSON text."""
     if isinstance(value, np.generic):
@@ -37,6 +41,9 @@ def flatten(tree: dict, prefix: str = "") -> dict:
         name = f"{prefix}{k}"
         if isinstance(v, dict):
             flat.update(flatten(v, f"{name}."))
+        elif name in PER_JOINT:  # one column per arm joint: name.j1 ... name.j4
+            for i, x in enumerate(v, 1):
+                flat[f"{name}.j{i}"] = _plain(x)
         else:
             flat[name] = _plain(v)
     return flat
