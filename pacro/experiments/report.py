@@ -126,6 +126,15 @@ def _group_name(key: tuple) -> str:
     return f"{controller}_{strategy}_{preset}_beta{beta:g}"
 
 
+def _heatmaps(part: pd.DataFrame, figures: Path, prefix: str, title_prefix: str):
+    """Write one heat map per controller/strategy/preset/beta; yield (title, file, rows)."""
+    for key, sub in part.groupby(GROUP, sort=True):
+        title = f"{title_prefix}{key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
+        png = figures / f"{prefix}_{_group_name(key)}.png"
+        write_atomic(png, heatmap_png(sub, title))
+        yield title, png, sub
+
+
 def write_report(store: ResultStore) -> list[Path]:
     """Rebuild ``results.csv``, ``results.parquet``, ``report.md`` and the heat maps.
 
@@ -148,15 +157,10 @@ def write_report(store: ResultStore) -> list[Path]:
         "",
     ]
     figures = store.root / "figures"
-    for kind, part in ((k, frame[frame["task"] == k]) for k in ("setpoint",)):
-        if part.empty:
-            continue
-        lines += ["## Falls per cell", "", _markdown(falls_table(part)), ""]
-        for key, sub in part.groupby(GROUP, sort=True):
-            name = _group_name(key)
-            title = f"{key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
-            png = figures / f"{kind}_{name}.png"
-            write_atomic(png, heatmap_png(sub, title))
+    setpoints = frame[frame["task"] == "setpoint"]
+    if not setpoints.empty:
+        lines += ["## Falls per cell", "", _markdown(falls_table(setpoints)), ""]
+        for title, png, sub in _heatmaps(setpoints, figures, "setpoint", ""):
             written.append(png)
             lines += [f"## {title}", "", _markdown(cell_table(sub).drop(columns=GROUP)), "",
                       f"![{title}](figures/{png.name})", ""]  # fmt: skip
@@ -165,11 +169,7 @@ def write_report(store: ResultStore) -> list[Path]:
         by = GROUP + ["configuration", "task", "plane", "radius", "revolutions", "horizon",
                       "factor"]  # fmt: skip
         lines += ["## Paths", "", _markdown(cell_table(paths, by)), ""]
-        for key, sub in paths.groupby(GROUP, sort=True):
-            name = _group_name(key)
-            title = f"Paths, {key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
-            png = figures / f"paths_{name}.png"
-            write_atomic(png, heatmap_png(sub, title))
+        for title, png, _ in _heatmaps(paths, figures, "paths", "Paths, "):
             written.append(png)
             lines += [f"![{title}](figures/{png.name})", ""]
     saved = run_links(frame, store.root)
