@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import crocoddyl
 import numpy as np
@@ -85,6 +85,18 @@ class MpcSettings:
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
+
+    def for_run(self, controller: str, moving_path: bool) -> MpcSettings:
+        """The settings the strategy uses for a controller on a task.
+
+        Plain MPC on a moving path has no plan to look beyond its horizon: with the fast
+        strategy (and neither iterations nor a tail given) it gets a stretched horizon (the
+        last half of the nodes twice as long) and up to three iterations per step.
+        """
+        if (controller == "mpc" and moving_path and self.strategy == "fast"
+                and self.max_iterations is None and self.tail_nodes is None):  # fmt: skip
+            return replace(self, max_iterations=3, tail_nodes=self.horizon // 2)
+        return self
 
     @property
     def node_dt(self) -> float:

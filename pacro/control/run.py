@@ -221,17 +221,7 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
     mpc_settings = config.mpc
     if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
         mpc_settings = replace(mpc_settings, sim_dt=sim_dt)
-    if (
-        config.controller == "mpc"
-        and not isinstance(task, SetpointTask)
-        and mpc_settings.strategy == "fast"
-        and mpc_settings.max_iterations is None
-        and mpc_settings.tail_nodes is None
-    ):
-        # Plain MPC on a moving path has no plan to look beyond its horizon: stretch the
-        # horizon (last half of the nodes twice as long) and allow three iterations per step.
-        mpc_settings = replace(mpc_settings, max_iterations=3,
-                               tail_nodes=mpc_settings.horizon // 2)  # fmt: skip
+    mpc_settings = mpc_settings.for_run(config.controller, not isinstance(task, SetpointTask))
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
     problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))
