@@ -1,7 +1,7 @@
 """Wall time of experiment 1 (648 MPC runs, fast strategy) on 1 and 2 local workers and on a
 2-worker Dask LocalCluster (issue 8; goal: 2 workers >= 1.8x faster than 1, <= 10 min).
 
-Run: python benchmarks/sweep_scaling.py [--subset N]   (N: only the first N runs of the grid)
+Run: python benchmarks/sweep_scaling.py [--subset N]   (N: every (648/N)-th run of the grid)
 Each configuration sweeps into a fresh temporary folder; nothing else may load the machine.
 """
 
@@ -38,7 +38,8 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--subset", type=int, default=None)
     args = parser.parse_args()
-    specs = setpoint_grid()[: args.subset]
+    grid = setpoint_grid()
+    specs = grid[:: max(1, len(grid) // args.subset)][: args.subset] if args.subset else grid
     rows = []
     for name, make in (("local, 1 worker", lambda: LocalExecutor(1)),
                        ("local, 2 workers", lambda: LocalExecutor(2))):  # fmt: skip
