@@ -132,7 +132,7 @@ def test_studio_web_viewer_serves_a_run_on_localhost(tmp_path):
         import imageio.v3 as iio
 
         shot = tmp_path / "studio.png"
-        for _ in range(4):  # the viewer's first frames take a few seconds on a loaded machine
+        for _ in range(6):  # the viewer's first frames take a few seconds on a loaded machine
             time.sleep(3)
             _chromium("--use-gl=swiftshader", "--enable-unsafe-swiftshader",
                       "--window-size=800,600", "--virtual-time-budget=8000",

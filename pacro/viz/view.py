@@ -50,12 +50,17 @@ def _replay_plugin(frames: np.ndarray, period: float):
     from mujoco.studio import messages, plugin, sim
 
     class Replay(plugin.SimPlugin):
-        """Steps through the recorded frames in real time (loops), pausable from the UI."""
+        """Steps through the recorded frames in real time (loops), pausable from the UI.
+
+        While paused it leaves the state alone, so Studio's history scrubbing (SimHistory)
+        shows the frame chosen; playing on resumes from that frame's time.
+        """
 
         def __init__(self) -> None:
             self.paused = False
             self.start = time.perf_counter()
             self.offset = 0.0
+            self.data = None
 
         @messages.handler(priority=messages.Priority.INTERNAL)
         def _on_pause(self, event: messages.RequestPauseEvent) -> bool:
@@ -73,11 +78,17 @@ def _replay_plugin(frames: np.ndarray, period: float):
                 self.offset += now - self.start
             elif self.paused and not paused:
                 self.start = now
+                if self.data is not None:  # resume where the user scrubbed to
+                    self.offset = float(self.data.time)
             self.paused = paused
 
         @messages.handler(priority=messages.Priority.INTERNAL)
         def _on_step(self, event: messages.StepEvent) -> None:
-            elapsed = self.offset + (0.0 if self.paused else time.perf_counter() - self.start)
+            self.data = event.data
+            if self.paused:
+                time.sleep(1 / 120)
+                return
+            elapsed = self.offset + time.perf_counter() - self.start
             k = int(elapsed / period) % len(frames)
             event.data.qpos[:] = frames[k]
             event.data.time = k * period
@@ -115,7 +126,9 @@ def view(target: str, *, configuration: str | None = None, web: bool | None = No
     port = port or (_free_port() if web else 0)
     config = viewer_protocol.ViewerConfig(title=f"pacro: {target}", gfx="web" if web else "",
                                           http_port=port)  # fmt: skip
-    plugins = [_replay_plugin(frames, period)]
+    from mujoco.studio import sim_history
+
+    plugins = [_replay_plugin(frames, period), sim_history.SimHistory()]
     if web:
         from mujoco.studio import launch_web
 
