@@ -6,7 +6,9 @@ import functools
 import shlex
 import signal
 import sys
+import time
 from collections.abc import Callable, Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
@@ -162,6 +164,7 @@ def _run(specs: list, o: dict[str, Any]) -> None:
     store.add_command(_command_line())
     counts = dict.fromkeys(("ok", "fell", "failed"), 0)
     signal.signal(signal.SIGTERM, _interrupt)  # a batch system's stop: like Ctrl-C
+    start = time.perf_counter()
     try:
         with tqdm(total=len(plan.pending), disable=not o["progress"], file=sys.stderr,
                   unit="run", dynamic_ncols=True) as bar:  # fmt: skip
@@ -177,6 +180,11 @@ def _run(specs: list, o: dict[str, Any]) -> None:
     finally:
         if isinstance(executor, DaskExecutor):
             executor.close()
+        if sum(counts.values()):
+            store.log_sweep({"command": _command_line(), "executor": where,
+                             "runs": sum(counts.values()), **counts,
+                             "wall_time_s": round(time.perf_counter() - start, 3),
+                             "finished": datetime.now(UTC).isoformat(timespec="seconds")})
     _report(store)
 
 

@@ -147,6 +147,11 @@ def write_report(store: ResultStore) -> list[Path]:
     commands = store.commands()
     if commands:
         lines += ["Produced by:", "", *[f"    {c}" for c in commands], ""]
+    log = store.sweep_log()
+    if log:
+        lines += ["Sweep invocations (wall time of the runs they executed):", "",
+                  _markdown(pd.DataFrame(log)[["finished", "executor", "runs", "ok", "fell",
+                                               "failed", "wall_time_s"]]), ""]  # fmt: skip
     counts = frame["status"].value_counts()
     lines += [
         f"{len(frame)} runs: " + ", ".join(f"{counts.get(s, 0)} {s}" for s in

@@ -17,6 +17,7 @@ RECORDS = "records"
 RESULTS_CSV = "results.csv"
 RESULTS_PARQUET = "results.parquet"
 COMMANDS = "commands.txt"
+SWEEP_LOG = "sweeps.jsonl"
 
 FIRST_COLUMNS: tuple[str, ...] = (
     "task", "label", "configuration", "controller", "strategy", "preset", "direction",
@@ -89,6 +90,19 @@ class ResultStore:
         lines = path.read_text().splitlines() if path.is_file() else []
         if command not in lines:
             write_atomic(path, "\n".join([*lines, command]) + "\n")
+
+    def log_sweep(self, entry: dict) -> None:
+        """Append one sweep invocation (command, runs, workers, wall time) to ``sweeps.jsonl``."""
+        path = self.root / SWEEP_LOG
+        old = path.read_text() if path.is_file() else ""
+        write_atomic(path, old + json.dumps(entry, sort_keys=True) + "\n")
+
+    def sweep_log(self) -> list[dict]:
+        """The logged sweep invocations, oldest first."""
+        path = self.root / SWEEP_LOG
+        if not path.is_file():
+            return []
+        return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
     def commands(self) -> list[str]:
         """The commands that wrote into this folder, oldest first."""
