@@ -198,7 +198,8 @@ class UnreachableTargetError(InputError):
         self.time = time
         super().__init__(
             f"target out of reach: at t = {time:.3f} s the task puts the tip {distance:.3f} m "
-            f"from the first joint, and the arm with its pendulum reaches {reach:.3f} m"
+            f"from the first joint, and the arm with its pendulum reaches {reach:.3f} m "
+            "(20 % beyond that is tried)"
         )
 
 

@@ -165,18 +165,27 @@ def arm_reach(pin_model) -> tuple[np.ndarray, float]:
     return base, reach
 
 
+REACH_SLACK = 0.2
+"""Targets up to 20 % beyond the reach run (with a logged warning): the report's own grid asks
+the nearly stretched standard configuration for setpoints up to 11.4 % (0.144 m) beyond it,
+and the controller then does what it can. Further out, a task is refused before planning."""
+
+
 def check_reach(pin_model, times: np.ndarray, points: np.ndarray) -> None:
     """Refuse a target trajectory that leaves the arm's reach, before any planning.
 
     Raises:
-        UnreachableTargetError: A target lies beyond the reach (or is not finite).
+        UnreachableTargetError: A target lies more than :data:`REACH_SLACK` beyond the reach
+            (or is not finite).
     """
     base, reach = arm_reach(pin_model)
     dist = np.linalg.norm(np.asarray(points) - base, axis=1)
-    bad = ~(dist <= reach)  # NaN counts as bad
-    if bad.any():
-        k = int(np.argmax(np.where(np.isfinite(dist), dist, np.inf)))
+    k = int(np.argmax(np.where(np.isfinite(dist), dist, np.inf)))
+    if not dist[k] <= reach * (1 + REACH_SLACK):  # NaN counts as too far
         raise UnreachableTargetError(float(dist[k]), reach, float(times[k]))
+    if dist[k] > reach:
+        log.warning("target %.3f m from the first joint at t = %.3f s is beyond the reach "
+                    "(%.3f m): the tip cannot get there", dist[k], times[k], reach)  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -9,8 +9,10 @@ record here, and the sweep goes on.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing as mp
 import os
+import sys
 from collections import deque
 from collections.abc import Callable, Iterable, Iterator
 from multiprocessing.connection import Connection, wait
@@ -36,6 +38,25 @@ class Executor(Protocol):
 def available_cores() -> list[int]:
     """The cores this process may run on."""
     return sorted(os.sched_getaffinity(0))
+
+
+@contextlib.contextmanager
+def _main_not_rerun() -> Iterator[None]:
+    """Start processes without re-running the caller's main script in them.
+
+    multiprocessing re-executes ``__main__`` (for ``pacro``, the console script importing the
+    CLI) in every new process. That costs an import per run and, worse, runs whatever source
+    is on disk now, not what the sweep started with. Runs only need pacro's modules.
+    """
+    main = sys.modules.get("__main__")
+    saved = getattr(main, "__file__", None)
+    if saved is not None:
+        del main.__file__
+    try:
+        yield
+    finally:
+        if saved is not None:
+            main.__file__ = saved
 
 
 def _child(fn: RunFn, spec: RunSpec, conn: Connection, core: int | None) -> None:
@@ -84,7 +105,8 @@ class LocalExecutor:
                     reader, writer = ctx.Pipe(duplex=False)
                     proc = ctx.Process(target=_child, args=(fn, spec, writer, core),
                                        name=f"pacro-run-{spec.key}", daemon=True)  # fmt: skip
-                    proc.start()
+                    with _main_not_rerun():
+                        proc.start()
                     writer.close()  # the child holds the only write end: EOF when it dies
                     running[reader] = (proc, spec, slot)
                 for reader in wait(list(running)):
