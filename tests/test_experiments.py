@@ -353,3 +353,17 @@ def test_push_search_bisects_the_largest_recovered_impulse(tmp_path):
     again = list(push_search(store, LocalExecutor(2), high=0.4, iterations=7,
                              fn=sweep_fns.push_threshold))  # fmt: skip
     assert all(isinstance(r, PushResult) for r in again)
+
+
+def test_workers_do_not_rerun_the_callers_main_script(monkeypatch):
+    import sys
+    import types
+
+    from pacro.experiments.executors import _main_not_rerun
+
+    fake = types.ModuleType("__main__")
+    fake.__file__ = "/nowhere/pacro"
+    monkeypatch.setitem(sys.modules, "__main__", fake)
+    with _main_not_rerun():
+        assert not hasattr(sys.modules["__main__"], "__file__")
+    assert fake.__file__ == "/nowhere/pacro"
