@@ -8,7 +8,6 @@ mismatch is a difference between two parameter sets, never a branch inside the c
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -192,7 +191,9 @@ class Sensor:
         rate = settings.pendulum_rate_hz
         self._period = 1 if rate is None else max(1, int(round(1.0 / (rate * dt))))
         self._lag = int(round(settings.pendulum_latency_s / dt))
-        self._history: deque = deque(maxlen=self._lag + 1)
+        # ring buffer of the true hinge (q, v) of the last lag + 1 steps
+        self._history = np.zeros((self._lag + 1, 4))
+        self._raw = np.zeros(nq)
         self._pend_q = np.zeros(2)
         self._pend_v = np.zeros(2)
         self._rng = np.random.default_rng(settings.seed)
@@ -202,7 +203,7 @@ class Sensor:
         self._rng = np.random.default_rng(self.s.seed)
         self._q_prev[:] = x0[: self.nq]
         self._v_filt[:] = 0.0
-        self._history.clear()
+        self._history[:] = 0.0
         self._pend_q[:] = x0[self.pend]
         self._pend_v[:] = 0.0
 
@@ -218,14 +219,23 @@ class Sensor:
             np.round(q / s.encoder_resolution, out=q)
             q *= s.encoder_resolution
         if s.velocity_filter_hz is not None:
-            raw = (q - self._q_prev) / self.dt if k > 0 else np.zeros(nq)
+            raw = self._raw
+            if k > 0:
+                np.subtract(q, self._q_prev, out=raw)
+                raw /= self.dt
+            else:
+                raw[:] = 0.0
             self._v_filt += self._alpha * (raw - self._v_filt)
             self._q_prev[:] = q
             v[:] = self._v_filt
         if s.pendulum_rate_hz is not None or self._lag > 0:
-            self._history.append((x[self.pend].copy(), x[nq:][self.pend].copy()))
+            slot = k % self._history.shape[0]
+            self._history[slot, :2] = x[self.pend]
+            self._history[slot, 2:] = x[nq:][self.pend]
             if k % self._period == 0:
-                old_q, old_v = self._history[0]
+                # the sample of `lag` steps ago (of step 0 until then)
+                oldest = self._history[max(0, k - self._lag) % self._history.shape[0]]
+                old_q, old_v = oldest[:2], oldest[2:]
                 if s.pendulum_rate_hz is not None and k > 0:
                     self._pend_v[:] = (old_q - self._pend_q) / (self._period * self.dt)
                 else:
@@ -243,21 +253,24 @@ class Actuator:
         self.scale, self.bias = plant.torque_scale, plant.torque_bias
         self.exact = plant.exact_actuation
         self.delay = delay_steps
-        self._queue: deque = deque(maxlen=delay_steps + 1)
+        self._queue = np.zeros((delay_steps + 1, nu))  # ring buffer of the last commands
+        self._k = 0
         self._out = np.zeros(nu)
 
     def reset(self) -> None:
         """Forget queued commands."""
-        self._queue.clear()
+        self._k = 0
 
     def apply(self, u: np.ndarray) -> np.ndarray:
         """The torque applied now, given the command computed now (array reused)."""
         if self.delay:
-            if not self._queue:  # hold the first command until the delayed ones arrive
-                for _ in range(self.delay):
-                    self._queue.append(u.copy())
-            self._queue.append(u.copy())
-            u = self._queue[0]
+            n = self._queue.shape[0]
+            if self._k == 0:  # hold the first command until the delayed ones arrive
+                self._queue[:] = u
+            self._queue[self._k % n] = u
+            u = self._queue[(self._k - self.delay) % n] if self._k >= self.delay else \
+                self._queue[0]  # fmt: skip
+            self._k += 1
         if self.exact:
             self._out[:] = u
         else:
