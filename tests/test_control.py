@@ -471,9 +471,10 @@ def test_mpc_settings_validation():
     assert MpcSettings(strategy="baseline").problem_settings.actuation == "full"
     assert MpcSettings().node_factors == [4] * 20
     assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
-    assert MpcSettings().iterations == 1
-    assert MpcSettings(horizon=5).iterations == 3
+    assert MpcSettings().iterations == MpcSettings(horizon=5, factor=1).iterations == 10
     assert MpcSettings().problem_settings.actuation == "penalized"
+    assert MpcSettings().problem_settings.torque_margin == pytest.approx(0.1)
+    assert MpcSettings(strategy="baseline").problem_settings.torque_margin == 0.0
 
 
 def test_problems_are_single_threaded():

@@ -15,7 +15,20 @@ from .trajectories import Trajectory
 
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
-iterations per solve, default stopping threshold); ``fast``: pacro's real-time iteration."""
+iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
+that stops at convergence (mostly one iteration, up to 10), feedback gains between solves, plans
+with a 10 % torque margin."""
+
+
+MAX_FAST_ITERATIONS = 10
+"""Iteration cap of the fast strategy: on experiment 1's grid, solves that need more are
+stalled in their line search, and more iterations only cost time."""
+
+
+FAST_TORQUE_MARGIN = 0.1
+"""Share of the torque limits the fast strategy's plans keep free (10 %): on the default
+circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the same error;
+20 % leaves too little to balance the spiral (benchmarks/results/ablations/README.md)."""
 
 
 @dataclass(frozen=True)
@@ -26,8 +39,17 @@ class MpcSettings:
         horizon: Number of nodes H.
         factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
         strategy: ``"fast"`` or ``"baseline"`` (see :data:`STRATEGIES`).
-        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline; for fast, one
-            real-time iteration, or up to 3 when the horizon is shorter than 10 nodes).
+        max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, up to
+            :data:`MAX_FAST_ITERATIONS` for fast: a warm-started solve stops as soon as it
+            converges, mostly after one iteration, and spends more where the task changes).
+        deadline_share: Fast: the iterations of a solve stop once the next one would end
+            after this share of the control period (f x sim_dt); the rest absorbs timing
+            jitter [-].
+        deadline_guard: Fast: enforce ``deadline_share`` with the clock (off by default).
+            A solve then depends on the machine's speed wherever the guard cuts it (counted
+            in :attr:`SolveStats.cuts`); off, every run is bit-reproducible. On experiment
+            1's grid the cut solves are the ones balancing needs
+            (benchmarks/results/ablations/README.md).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -40,8 +62,8 @@ class MpcSettings:
             default 5e-5 for baseline, 1e-3 for fast: a warm-started solve stops after the
             iteration that brings it within this of a stationary point).
         line_search: Step lengths the line search tries (``None``: Crocoddyl's ten halvings).
-            Near convergence a failed line search costs one rollout per step length, the main
-            source of slow solves; real-time iteration takes the full step only.
+            Near convergence a failed line search costs one rollout per step length; cutting
+            it short costs robustness (small steps are what converges the hard solves).
         angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
         angle_margin: PMPC: added to the bound [rad].
         problem: Problem formulation (``None``: the strategy's default).
@@ -52,6 +74,8 @@ class MpcSettings:
     strategy: str = "fast"
     max_iterations: int | None = None
     warmup_iterations: int = 100
+    deadline_share: float = 0.6  # [-]
+    deadline_guard: bool = False
     feedback: bool | None = None
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
@@ -81,6 +105,8 @@ class MpcSettings:
             isinstance(self.tail_factor, int) and self.tail_factor >= 1
         ):
             raise ParameterError("tail_factor", self.tail_factor, "an integer >= 1")
+        if not (math.isfinite(self.deadline_share) and 0 < self.deadline_share <= 1):
+            raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
         for name in ("sim_dt", "angle_beta"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -90,12 +116,12 @@ class MpcSettings:
         """The settings the strategy uses for a controller on a task.
 
         Plain MPC on a moving path has no plan to look beyond its horizon: with the fast
-        strategy (and neither iterations nor a tail given) it gets a stretched horizon (the
-        last half of the nodes twice as long) and up to three iterations per step.
+        strategy (and no tail given) it gets a stretched horizon (the last half of the nodes
+        twice as long).
         """
         if (controller == "mpc" and moving_path and self.strategy == "fast"
-                and self.max_iterations is None and self.tail_nodes is None):  # fmt: skip
-            return replace(self, max_iterations=3, tail_nodes=self.horizon // 2)
+                and self.tail_nodes is None):  # fmt: skip
+            return replace(self, tail_nodes=self.horizon // 2)
         return self
 
     @property
@@ -122,9 +148,7 @@ class MpcSettings:
             return self.max_iterations
         if self.strategy == "baseline":
             return 100
-        # One real-time iteration; a horizon shorter than 10 nodes is too crude for one
-        # iteration to balance (benchmarks/results/speed.md), so it gets up to three.
-        return 1 if self.horizon >= 10 else 3
+        return MAX_FAST_ITERATIONS
 
     @property
     def use_feedback(self) -> bool:
@@ -138,7 +162,7 @@ class MpcSettings:
             return self.problem
         if self.strategy == "baseline":
             return ProblemSettings(actuation="full")
-        return ProblemSettings(actuation="penalized")
+        return ProblemSettings(actuation="penalized", torque_margin=FAST_TORQUE_MARGIN)
 
 
 @dataclass
@@ -149,11 +173,14 @@ class SolveStats:
         times: Wall time of each online solve [s] (reference update + solve).
         iterations: Solver iterations of each solve.
         costs: Cost after each solve.
+        cuts: Solves whose iterations the deadline guard stopped before convergence or the
+            iteration cap.
     """
 
     times: list[float] = field(default_factory=list)
     iterations: list[int] = field(default_factory=list)
     costs: list[float] = field(default_factory=list)
+    cuts: int = 0
 
 
 class MpcController:
@@ -219,9 +246,14 @@ class MpcController:
         self._step = 0
         self._u = np.zeros(N_ARM)
         self._u0 = np.zeros(self.nu)
+        self._u_last = factory.u_ref.copy()  # arm part: the torque applied last
         self._gain = np.zeros((self.nu, factory.state.ndx))
         self._x_nominal = np.zeros((f + 1, factory.state.nx))
         self._last_solve_step = n_total - 1 - int(self._offsets[-1])
+        self._guard = settings.strategy == "fast" and settings.deadline_guard
+        self._budget_s = settings.deadline_share * settings.node_dt
+        self._iters = 0
+        self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
 
     # -- internals --------------------------------------------------------------------------
     def _set_references(self, sim_step: int) -> None:
@@ -233,11 +265,35 @@ class MpcController:
                 activation.bounds = self._angle_bounds[sim_step + offsets[k]]
         self._set_terminal(sim_step)
 
+    def _set_rate_reference(self) -> None:
+        if self.handles.rate is not None:
+            self._u_last[:N_ARM] = self._u
+            self.handles.rate.reference = self._u_last
+
     def _set_terminal(self, sim_step: int) -> None:
         if self.handles.plan is not None and self._state_plan is not None:
             self.handles.plan.reference = self._state_plan[sim_step + self._offsets[-1]]
 
-    def _solve(self, x: np.ndarray, sim_step: int, iterations: int, warm: bool) -> None:
+    def _iterate(self, xs: list, us: list, iterations: int, deadline: float) -> None:
+        """One iteration per call until converged, capped, or the next would miss ``deadline``.
+
+        Continuing a solve with the previous iterate, its feasibility and regularisation is
+        the same iteration a longer solve would take next (plus one rollout).
+        """
+        solver = self.solver
+        start = time.perf_counter()
+        solver.solve(xs, us, 1, False)
+        n, now = 1, time.perf_counter()
+        while n < iterations and solver.stop >= solver.th_stop:
+            if now + (now - start) / n > deadline:
+                self.stats.cuts += 1
+                break
+            solver.solve(solver.xs, solver.us, 1, solver.isFeasible, solver.preg)
+            n, now = n + 1, time.perf_counter()
+        self._iters = n
+
+    def _solve(self, x: np.ndarray, sim_step: int, iterations: int, warm: bool,
+               deadline: float | None = None) -> None:  # fmt: skip
         self._set_references(sim_step)
         self.problem.x0 = x
         if warm:  # shift the previous solution by one node
@@ -247,7 +303,11 @@ class MpcController:
         else:
             xs = [x] * (self.settings.horizon + 1)
             us = [self.factory.u_ref] * self.settings.horizon
-        self.solver.solve(xs, us, iterations, False)
+        if deadline is None:
+            self.solver.solve(xs, us, iterations, False)
+            self._iters = int(self.solver.iter)
+        else:
+            self._iterate(xs, us, iterations, deadline)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
         self._u0[:] = self._us[0]
@@ -263,6 +323,8 @@ class MpcController:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
         self.stats = SolveStats()
         self._step = 0
+        self._u[:] = self.factory.u_ref[:N_ARM]  # the rate cost starts from gravity torques
+        self._set_rate_reference()
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.warmup_iterations, False)
 
     def step(self, x: np.ndarray, t: float) -> np.ndarray:
@@ -277,14 +339,16 @@ class MpcController:
             start = time.perf_counter()
             # References are indexed by the time given (held after the end of the task).
             sim_step = min(int(round(t / self.settings.sim_dt)), self._last_solve_step)
-            self._solve(x, sim_step, self.settings.iterations, warm=True)
+            self._set_rate_reference()
+            deadline = start + self._budget_s if self._guard else None
+            self._solve(x, sim_step, self.settings.iterations, True, deadline)
             self.stats.times.append(time.perf_counter() - start)
-            self.stats.iterations.append(int(self.solver.iter))
+            self.stats.iterations.append(self._iters)
             self.stats.costs.append(float(self.solver.cost))
             self._u[:] = self._u0[:N_ARM]
         elif self.settings.use_feedback:
             u = self._u0 - self._gain @ (x - self._x_nominal[j])
             self._u[:] = u[:N_ARM]
         self._step += 1
-        np.clip(self._u, self.factory.u_lb[:N_ARM], self.factory.u_ub[:N_ARM], out=self._u)
+        np.clip(self._u, -self._limits, self._limits, out=self._u)
         return self._u

@@ -96,6 +96,13 @@ class ProblemSettings:
         barrier_beta: Sharpness of the log barrier [-].
         barrier_delta: Relaxation slack of the log barrier [rad].
         limit_margin: The quadratic barrier starts this far inside the limits [rad].
+        torque_rate: Weight on the first node's arm torques about the torque applied at the
+            previous simulation step (move suppression: what the MPC sends changes smoothly,
+            the rest of the horizon stays free to plan the correction; 0: off)
+            [1/(N m)^2].
+        torque_margin: Share of each torque limit that plans keep free: they are solved
+            with bounds of (1 - margin) x limit, so the MPC has room to correct what the
+            plan did not foresee; the actuators still get the full limit [-].
         weights: Cost weights.
         threads: Threads Crocoddyl may use to evaluate the nodes. pacro's figures are
             single-core; an all-native problem otherwise takes every core (OpenMP), which also
@@ -108,6 +115,8 @@ class ProblemSettings:
     barrier_beta: float = 10.0
     barrier_delta: float = 0.05  # [rad]
     limit_margin: float = 0.05  # [rad]
+    torque_rate: float = 0.0  # [1/(N m)^2]
+    torque_margin: float = 0.0  # [-]
     weights: CostWeights = field(default_factory=CostWeights)
     threads: int = 1
 
@@ -118,6 +127,10 @@ class ProblemSettings:
             raise UnknownNameError("actuation", self.actuation, ACTUATIONS)
         if self.joint_barrier not in JOINT_BARRIERS:
             raise UnknownNameError("joint barrier", self.joint_barrier, JOINT_BARRIERS)
+        if not (math.isfinite(self.torque_rate) and self.torque_rate >= 0):
+            raise ParameterError("torque_rate", self.torque_rate, "a finite number >= 0")
+        if not (math.isfinite(self.torque_margin) and 0 <= self.torque_margin < 1):
+            raise ParameterError("torque_margin", self.torque_margin, "in [0, 1)")
         for name in ("barrier_beta", "barrier_delta", "limit_margin"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -143,11 +156,14 @@ class NodeHandles:
         angle: Clipped angle-barrier activation of each running node (PMPC only), else empty.
         plan: Terminal state residual towards the preplanned state (PMPC with a
             ``terminal_plan`` weight), else ``None``.
+        rate: First node's control residual towards the last applied torque (with a
+            ``torque_rate`` weight), else ``None``.
     """
 
     tip: list = field(default_factory=list)
     angle: list = field(default_factory=list)
     plan: object = None
+    rate: object = None
 
 
 class ProblemFactory:
@@ -156,7 +172,8 @@ class ProblemFactory:
     Args:
         model: Pinocchio model (joint order: 4 arm joints, then the 2 hinges).
         x0: Initial state (used for the posture, the upright reference and gravity torques).
-        torque_limits: Arm torque limits [N m].
+        torque_limits: Arm torque limits of the actuators [N m] (plans use
+            ``(1 - settings.torque_margin)`` of them).
         settings: Formulation.
     """
 
@@ -176,7 +193,8 @@ class ProblemFactory:
         gravity = pin.computeGeneralizedGravity(model, data, q0)
         self.u_ref = gravity[: self.nu].copy()
         self.u_ref[N_ARM:] = 0.0  # hinge inputs (full/penalized actuation) are never applied
-        limits = np.asarray(torque_limits, dtype=float)
+        self.torque_limits = np.asarray(torque_limits, dtype=float).copy()
+        limits = (1.0 - settings.torque_margin) * self.torque_limits
         hinge_bound = 1.0 if settings.actuation == "penalized" else 0.0  # [N m], never reached
         self.u_lb = np.concatenate([-limits, np.full(self.nu - N_ARM, -hinge_bound)])
         self.u_ub = -self.u_lb
@@ -265,6 +283,17 @@ class ProblemFactory:
                 )
         return costs, tip, angle if angle is not None else plan  # fmt: skip
 
+    def _add_rate_cost(self, node):
+        """Add the move-suppression cost to a running node; returns its residual."""
+        residual = crocoddyl.ResidualModelControl(self.state, self.u_ref)
+        weights = np.zeros(self.nu)
+        weights[:N_ARM] = 1.0  # the hinge inputs are held by their own penalty or bounds
+        cost = crocoddyl.CostModelResidual(
+            self.state, crocoddyl.ActivationModelWeightedQuad(weights), residual
+        )
+        node.differential.costs.addCost("torque_rate", cost, self.settings.torque_rate)
+        return residual
+
     def _node(self, dt: float, terminal: bool, with_angle_barrier: bool, velocity_penalty: float):
         costs, tip, angle = self._costs(terminal, with_angle_barrier, velocity_penalty)
         dam = crocoddyl.DifferentialActionModelFreeFwdDynamics(self.state, self.actuation, costs)
@@ -296,6 +325,8 @@ class ProblemFactory:
         running = []
         for node_dt in dts:
             node, tip, angle = self._node(node_dt, False, with_angle_barrier, velocity_penalty)
+            if not running and self.settings.torque_rate > 0:
+                handles.rate = self._add_rate_cost(node)
             running.append(node)
             handles.tip.append(tip)
             if angle is not None:

@@ -243,7 +243,8 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
             pin_model,
             x0,
             np.array(params.torque_limits),
-            ProblemSettings(weights=_preplan_weights(task, config)),
+            ProblemSettings(weights=_preplan_weights(task, config),
+                            torque_margin=problem.torque_margin),
         )
         plan = preplan(plan_factory, target, _preplan_settings(task, config))
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
@@ -279,7 +280,8 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
     metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
-                      torque_saturation=saturation)  # fmt: skip
+                      torque_saturation=saturation,
+                      deadline_cuts=controller.stats.cuts)  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

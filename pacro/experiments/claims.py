@@ -300,7 +300,8 @@ def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
               "all four, so configuration rankings partly measure how well one set suits each.",
               "- `baseline` is the report's solving (full actuation with zero hinge bounds, "
               "up to 100 BoxFDDP iterations per solve); `fast` is pacro's real-time strategy "
-              "(one iteration per solve at H >= 10, feedback gains between solves).",
+              "(warm-started solves that stop at convergence, up to 10 iterations, feedback gains "
+              "between solves, plans with a 10 % torque margin).",
               "- Falls are counted at 45 deg tilt; the report judged a mean angle above 10 deg "
               "a crash and gave no fall counts.", ""]  # fmt: skip
     for i, c in enumerate(claims, 1):

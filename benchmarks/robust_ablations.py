@@ -1,0 +1,181 @@
+"""Ablations of the fast strategy (robustness issue): what each ingredient buys, measured.
+
+Two parts, each writes its rows to ``benchmarks/results/ablations/ablations.json`` (merged by
+name) and rebuilds ``benchmarks/results/ablations/README.md``:
+
+- ``hard``: experiment 1's runs where pacro's former strategy (one real-time iteration per
+  solve, no torque margin: ``benchmarks/results/ablations/exp1_*_rti1``) fell and the
+  baseline balanced, rerun under each variant of the iteration budget.
+- ``paths``: the default circle and spiral (rotated, PMPC, H 20, f 4) under each variant of the
+  torque margin, the move-suppression (torque-rate) cost, feedback, factor and weights.
+
+Usage: ``python benchmarks/robust_ablations.py hard|paths [--variant NAME ...]
+[--controller mpc,pmpc]`` (two runs in parallel, each pinned to one core, as the speed
+benchmark).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import replace
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent / "results"
+OUT = ROOT / "ablations"
+GRID_KEYS = ("configuration", "horizon", "factor", "direction", "distance", "orientation")
+
+# name -> (MpcSettings overrides, ProblemSettings overrides, CostWeights overrides)
+HARD_VARIANTS = {
+    "rti1": ({"max_iterations": 1}, {"torque_margin": 0.0}, {}),
+    "rti1+margin": ({"max_iterations": 1}, {}, {}),
+    "it10 (default)": ({}, {}, {}),
+    "it10, no margin": ({}, {"torque_margin": 0.0}, {}),
+    "it10 + guard 0.6": ({"deadline_guard": True}, {}, {}),
+    "it3": ({"max_iterations": 3}, {}, {}),
+    "it10, 3-step line search": ({"line_search": (1.0, 0.5, 0.25)}, {}, {}),
+}
+PATH_VARIANTS = {
+    "default": ({}, {}, {}),
+    "rti1, no margin (former fast)": ({"max_iterations": 1}, {"torque_margin": 0.0}, {}),
+    "no margin": ({}, {"torque_margin": 0.0}, {}),
+    "margin 0.2": ({}, {"torque_margin": 0.2}, {}),
+    "torque rate 1e-3": ({}, {"torque_rate": 1e-3}, {}),
+    "torque rate 1": ({}, {"torque_rate": 1.0}, {}),
+    "torque rate 100": ({}, {"torque_rate": 100.0}, {}),
+    "no feedback": ({"feedback": False}, {}, {}),
+    "f 2": ({"factor": 2}, {}, {}),
+    "control weight x10": ({}, {}, {"control": 1e-2}),
+    "tip weight /10": ({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
+    "velocity weights x10": ({}, {}, {"arm_velocity": 1.0, "pendulum_velocity": 1.0,
+                                      "terminal_velocity": 10.0}),
+    "no angle barrier": ({}, {}, {"angle_barrier": 0.0}),
+}  # fmt: skip
+
+
+def _run(job: dict) -> dict:
+    """One run with the variant's settings (in a worker pinned to one core)."""
+    if hasattr(os, "sched_setaffinity"):
+        os.sched_setaffinity(0, {job["core"]})
+    from pacro.control import CostWeights, run
+    from pacro.control.tasks import SetpointTask
+    from pacro.experiments import RunSpec
+
+    spec = RunSpec(**job["spec"])
+    mpc_over, prob_over, weight_over = job["variant"]
+    config = spec.run_config()
+    mpc = replace(config.mpc, **mpc_over)
+    task = spec.build_task()
+    if prob_over or weight_over:
+        plain_setpoint = spec.controller == "mpc" and isinstance(task, SetpointTask)
+        weights = CostWeights.setpoint() if plain_setpoint else CostWeights.tracking()
+        mpc = replace(mpc, problem=replace(mpc.problem_settings, **prob_over))
+        config = replace(config, weights=replace(weights, **weight_over))
+    result = run(task, replace(config, mpc=mpc))
+    m = result.metrics
+    return {**job["spec"], "variant": job["name"], "fell": result.fell,
+            "position_error_m": m.position_error_m, "solver_time_s": m.solver_time_s,
+            "iterations_mean": m.iterations_mean, "deadline_misses": m.deadline_misses,
+            "solve_time_max_s": m.solve_time_max_s, "torque_rate_nm": list(m.torque_rate_nm),
+            "torque_saturation": list(m.torque_saturation)}  # fmt: skip
+
+
+def hard_specs(controller: str) -> list[dict]:
+    """Runs of experiment 1 where the former strategy fell and the baseline balanced."""
+    import pandas as pd
+
+    former = pd.read_csv(OUT / f"exp1_{controller}_rti1" / "results.csv")
+    base = pd.read_csv(ROOT / "experiments" / f"exp1_{controller}_baseline_default" /
+                       "results.csv")  # fmt: skip
+    m = former.merge(base, on=list(GRID_KEYS), suffixes=("_f", "_b"))
+    m = m[(m.status_f != "ok") & (m.status_b == "ok")]
+    return [{"task": "setpoint", "controller": controller, "configuration": r.configuration,
+             "horizon": int(r.horizon), "factor": int(r.factor), "direction": r.direction,
+             "distance": float(r.distance), "orientation": int(r.orientation)}
+            for r in m.itertuples()]  # fmt: skip
+
+
+def path_specs() -> list[dict]:
+    """The default circle and spiral of ``pacro run-circle`` / ``pacro run-spiral``."""
+    return [{"task": "circle", "plane": "xz", "radius": 0.1, "revolutions": 4},
+            {"task": "spiral", "plane": "xy", "radius": 0.1, "revolutions": 2,
+             "height": 0.12}]  # fmt: skip
+
+
+def _table(rows: list[dict], part: str) -> list[str]:
+    import pandas as pd
+
+    d = pd.DataFrame(rows)
+    lines = []
+    if part == "hard":
+        lines += ["| controller | variant | runs | falls | deadline misses (runs) | mean "
+                  "iterations | solver time [s] |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+        for (c, v), g in d.groupby(["controller", "variant"], sort=False):
+            lines.append(f"| {c} | {v} | {len(g)} | {int(g.fell.sum())} | "
+                         f"{int(g.deadline_misses.sum())} ({int((g.deadline_misses > 0).sum())})"
+                         f" | {g.iterations_mean.mean():.2f} | {g.solver_time_s.sum():.1f} |")
+        return lines
+    lines += ["| task | variant | fell | error [m] | mean abs delta tau J1..J4 [N m/step] | "
+              "saturated J1..J4 [% steps] | deadline misses |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        rate = " / ".join(f"{v:.2f}" for v in r["torque_rate_nm"])
+        sat = " / ".join(f"{100 * v:.1f}" for v in r["torque_saturation"])
+        lines.append(f"| {r['task']} | {r['variant']} | {'yes' if r['fell'] else 'no'} | "
+                     f"{r['position_error_m']:.2e} | {rate} | {sat} | {r['deadline_misses']} |")
+    return lines
+
+
+def write_page(data: dict) -> None:
+    """``README.md`` from every part recorded so far."""
+    lines = ["<!-- produced by `python benchmarks/robust_ablations.py hard|paths` -->",
+             "# Ablations of the fast strategy", ""]  # fmt: skip
+    if "hard" in data:
+        lines += ["## Iteration budget on the hard runs of experiment 1", "",
+                  "Runs of experiment 1 (default preset) where the former fast strategy (one "
+                  "iteration per solve, no torque margin; full grids in `exp1_*_rti1/`) fell "
+                  "and the baseline balanced; two runs in parallel, each pinned to one core.",
+                  "", *_table(data["hard"], "hard"), ""]  # fmt: skip
+    if "paths" in data:
+        lines += ["## Torque smoothness on the default circle and spiral", "",
+                  "Rotated configuration, PMPC, H 20, f 4, default preset.", "",
+                  *_table(data["paths"], "paths"), ""]  # fmt: skip
+    (OUT / "README.md").write_text("\n".join(lines))
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("part", choices=("hard", "paths"))
+    parser.add_argument("--variant", action="append", help="variant names (default: all)")
+    parser.add_argument("--controller", default="mpc,pmpc")
+    args = parser.parse_args(argv)
+    variants = HARD_VARIANTS if args.part == "hard" else PATH_VARIANTS
+    names = args.variant or list(variants)
+    unknown = sorted(set(names) - set(variants))
+    if unknown:
+        print(f"unknown variant(s) {unknown}; choose from {list(variants)}", file=sys.stderr)
+        return 2
+    if args.part == "hard":
+        specs = [s for c in args.controller.split(",") for s in hard_specs(c)]
+    else:
+        specs = path_specs()
+    jobs = [{"spec": s, "name": n, "variant": variants[n]} for n in names for s in specs]
+    for i, job in enumerate(jobs):
+        job["core"] = i % 2
+    with ProcessPoolExecutor(2, max_tasks_per_child=1) as pool:
+        rows = list(pool.map(_run, jobs))
+    OUT.mkdir(parents=True, exist_ok=True)
+    path = OUT / "ablations.json"
+    data = json.loads(path.read_text()) if path.exists() else {}
+    kept = [r for r in data.get(args.part, []) if r["variant"] not in names]
+    data[args.part] = kept + rows
+    path.write_text(json.dumps(data, indent=1))
+    write_page(data)
+    print("\n".join(_table(rows, args.part)))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

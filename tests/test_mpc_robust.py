@@ -1,0 +1,126 @@
+"""The fast strategy's iteration budget, deadline guard, torque margin and move suppression."""
+
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from pacro.control import (
+    MpcSettings,
+    ProblemFactory,
+    ProblemSettings,
+    RunConfig,
+    SetpointTask,
+    prepare,
+    run,
+)
+from pacro.exceptions import ParameterError
+from pacro.models import get_configuration, load_pinocchio, preset_params
+
+LIMITS = np.array([150.0, 125.0, 40.0, 60.0])
+
+
+def _factory(**settings) -> ProblemFactory:
+    model = load_pinocchio(preset_params("default", "rotated"))
+    x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
+    return ProblemFactory(model, x0, LIMITS, ProblemSettings(**settings))
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [({"torque_margin": 1.0}, "torque_margin"), ({"torque_margin": -0.1}, "torque_margin"),
+     ({"torque_rate": float("nan")}, "torque_rate"), ({"torque_rate": -1.0}, "torque_rate")],
+)  # fmt: skip
+def test_problem_settings_reject_bad_values(kwargs, name):
+    with pytest.raises(ParameterError, match=name):
+        ProblemSettings(**kwargs)
+
+
+@pytest.mark.parametrize("share", [0.0, 1.5, float("nan")])
+def test_deadline_share_must_be_a_share(share):
+    with pytest.raises(ParameterError, match="deadline_share"):
+        MpcSettings(deadline_share=share)
+
+
+def test_plans_keep_the_margin_and_actuators_get_the_full_limit():
+    factory = _factory(torque_margin=0.1)
+    np.testing.assert_allclose(factory.u_ub[:4], 0.9 * LIMITS)
+    np.testing.assert_allclose(factory.torque_limits, LIMITS)
+    problem, _ = factory.build(3, 0.008)
+    for node in problem.runningModels:
+        np.testing.assert_allclose(node.u_ub[:4], 0.9 * LIMITS)
+    # The MPC's output (feedforward + feedback) is clipped at the actuators' limit, not the plan's.
+    p = prepare(SetpointTask(), RunConfig(controller="mpc", duration=0.05))
+    c = p.controller
+    assert c.factory.settings.torque_margin == pytest.approx(0.1)
+    np.testing.assert_allclose(c._limits, p.params.torque_limits)
+
+
+def test_rate_cost_only_on_the_first_node_and_follows_the_applied_torque():
+    factory = _factory(torque_rate=5.0)
+    problem, handles = factory.build(4, 0.008)
+    costs = [set(m.differential.costs.costs.todict()) for m in problem.runningModels]
+    assert "torque_rate" in costs[0] and all("torque_rate" not in c for c in costs[1:])
+    assert handles.rate is not None and _factory().build(4, 0.008)[1].rate is None
+    # In closed loop the first node's reference is the torque applied at the step before.
+    mpc = MpcSettings(horizon=10, factor=2, problem=ProblemSettings(torque_rate=5.0))
+    p = prepare(SetpointTask(), RunConfig(controller="mpc", mpc=mpc, duration=0.05))
+    c = p.controller
+    x = np.concatenate([p.q0, np.zeros(6)])
+    c.reset(x)
+    np.testing.assert_allclose(c.handles.rate.reference[:4], c.factory.u_ref[:4])
+    c.step(x, 0.0)
+    x1 = x.copy()
+    x1[6:] = 0.05  # off the nominal state: the feedback changes the torque between solves
+    applied = c.step(x1, 0.002).copy()
+    assert not np.allclose(applied, c.factory.u_ref[:4])
+    c.step(x, 0.004)  # a solve: its reference is the torque applied one step earlier
+    np.testing.assert_allclose(c.handles.rate.reference[:4], applied)
+
+
+def test_the_rate_cost_penalises_torque_changes():
+    """Same solve, one with a heavy move-suppression weight: its first torque stays nearer
+    the reference torque."""
+    free, heavy = _factory(), _factory(torque_rate=1e3)
+    x0 = free.x0
+    target = free.tip_position(x0) + np.array([0.1, 0.0, 0.0])
+    import crocoddyl
+
+    deltas = []
+    for factory in (free, heavy):
+        problem, handles = factory.build(10, 0.008)
+        for r in handles.tip:
+            r.reference = target
+        if handles.rate is not None:
+            handles.rate.reference = factory.u_ref
+        solver = crocoddyl.SolverBoxFDDP(problem)
+        solver.solve([x0] * 11, [factory.u_ref] * 10, 50, False)
+        deltas.append(np.abs(solver.us[0][:4] - factory.u_ref[:4]).sum())
+    assert deltas[1] < 0.5 * deltas[0]
+
+
+def test_budget_stops_at_convergence_and_guard_cuts_to_the_deadline():
+    task = SetpointTask("x", 0.1, -1)
+    base = RunConfig(controller="mpc", duration=0.3, mpc=MpcSettings(horizon=10, factor=2))
+    p = prepare(task, base)
+    x = np.concatenate([p.q0, np.zeros(6)])
+    c = p.controller
+    c.reset(x)
+    for k in range(20):
+        c.step(x, k * 0.002)
+    its = c.stats.iterations
+    assert max(its) <= 10 and min(its) >= 1 and c.stats.cuts == 0
+    # A guard with an impossible share cuts every solve that needs a second iteration.
+    guarded = replace(base, mpc=replace(base.mpc, deadline_guard=True, deadline_share=1e-6))
+    g = prepare(task, guarded).controller
+    g.reset(x)
+    for k in range(20):
+        g.step(x, k * 0.002)
+    assert max(g.stats.iterations) == 1 and g.stats.cuts > 0
+
+
+def test_fast_runs_are_reproducible_without_the_guard():
+    config = RunConfig(controller="mpc", duration=0.2, mpc=MpcSettings(horizon=10, factor=2))
+    a, b = run(SetpointTask(), config), run(SetpointTask(), config)
+    np.testing.assert_array_equal(a.record.tau, b.record.tau)
+    assert a.metrics.iterations_mean == b.metrics.iterations_mean
