@@ -24,3 +24,9 @@ for name in "${@:-${ORDER[@]}}"; do
   pacro sweep ${SWEEPS[$name]} --no-progress
 done
 pacro sweep claims "$R"
+# The default strategy against the report's, cell by cell (FOLDER/comparison.md).
+for c in mpc pmpc; do
+  if [ -d "$R/exp1_${c}_fast_default/records" ] && [ -d "$R/exp1_${c}_baseline_default/records" ]; then
+    pacro sweep compare "$R/exp1_${c}_fast_default" "$R/exp1_${c}_baseline_default"
+  fi
+done

@@ -354,3 +354,29 @@ def sweep_report(folder: Path) -> None:
 
     _report(ResultStore(folder))
 
+
+
+@sweep.command("compare")
+@click.argument("folder_a", type=click.Path(file_okay=False, path_type=Path))
+@click.argument("folder_b", type=click.Path(file_okay=False, path_type=Path))
+@click.option("--out", "out_file", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="Page to write [default: FOLDER_A/comparison.md].")
+@_handle_errors
+def sweep_compare(folder_a: Path, folder_b: Path, out_file: Path | None) -> None:
+    """Compare two sweeps of the same grid cell by cell (falls, deadline misses, solver time).
+
+    Runs are matched by their settings, all but the strategy; FOLDER_A is the candidate.
+    """
+    from ._io import check_writable_file
+    from .experiments.compare import write_comparison
+
+    out = out_file or folder_a / "comparison.md"
+    check_writable_file(out)
+    words = ["pacro", "sweep", "compare", str(folder_a), str(folder_b)]
+    if out_file is not None:
+        words += ["--out", str(out_file)]
+    c = write_comparison(folder_a, folder_b, out, " ".join(words))
+    click.echo(f"{c.name_a}: {int(c.cells['falls_a'].sum())} falls, {c.name_b}: "
+               f"{int(c.cells['falls_b'].sum())}; {c.name_a} worse in {len(c.worse_cells)} of "
+               f"{len(c.cells)} cells; solver time ratio {c.solver_ratio:.1f}x")
+    click.echo(f"wrote {out}")

@@ -367,3 +367,42 @@ def test_workers_do_not_rerun_the_callers_main_script(monkeypatch):
     with _main_not_rerun():
         assert not hasattr(sys.modules["__main__"], "__file__")
     assert fake.__file__ == "/nowhere/pacro"
+
+
+def _fake_sweep(folder, strategy, statuses, misses):
+    import json as _json
+
+    (folder / "records").mkdir(parents=True)
+    for i, (status, miss) in enumerate(zip(statuses, misses, strict=True)):
+        rec = {"task": "setpoint", "controller": "mpc", "configuration": "rotated",
+               "horizon": 20, "factor": 4 if i < 2 else 1, "direction": "x", "distance": 0.1,
+               "orientation": 1 if i % 2 else -1, "beta": 1.0, "preset": "default",
+               "strategy": strategy, "status": status, "deadline_misses": miss,
+               "solver_time_s": 1.0 if strategy == "fast" else 10.0, "key": f"{strategy}{i}"}
+        (folder / "records" / f"{strategy}{i}.json").write_text(_json.dumps(rec))
+
+
+def test_compare_matches_runs_and_counts_cells(tmp_path):
+    from pacro.experiments import compare
+
+    _fake_sweep(tmp_path / "a", "fast", ["fell", "ok", "ok", "ok"], [0, 3, 0, 0])
+    _fake_sweep(tmp_path / "b", "baseline", ["ok", "ok", "fell", "fell"], [9, 9, 9, 9])
+    c = compare(tmp_path / "a", tmp_path / "b")
+    assert (c.name_a, c.name_b, c.runs, c.unmatched) == ("fast", "baseline", 4, 0)
+    f4 = c.cells[c.cells["factor"] == 4].iloc[0]
+    assert (f4.falls_a, f4.falls_b, f4.a_only, f4.misses_a, f4.runs_missing_a) == (1, 0, 1, 3, 1)
+    assert list(c.worse_cells["factor"]) == [4]
+    assert c.solver_ratio == pytest.approx(10.0)
+    result = CliRunner().invoke(main, ["sweep", "compare", str(tmp_path / "a"),
+                                       str(tmp_path / "b"), "--out", str(tmp_path / "c.md")])
+    assert result.exit_code == 0, result.output
+    text = (tmp_path / "c.md").read_text()
+    assert "worse" not in text.split("\n")[0] and "1 of 2" in text and "(10.0x)" in text
+
+
+def test_compare_rejects_folders_without_common_runs(tmp_path):
+    _fake_sweep(tmp_path / "a", "fast", ["ok"], [0])
+    result = CliRunner().invoke(main, ["sweep", "compare", str(tmp_path / "a"),
+                                       str(tmp_path / "missing")])
+    assert result.exit_code == 2 and "no run records" in result.output
+    assert "Traceback" not in result.output

@@ -1,6 +1,7 @@
 """Experiments: grids of closed-loop runs, executors (local pool, Dask), result store, report."""
 
 from .claims import Claim, check_claims, load_all, write_claims
+from .compare import Comparison, compare, comparison_markdown, write_comparison
 from .executors import DaskExecutor, Executor, LocalExecutor, available_cores
 from .grid import (
     PATH_SHAPES,
@@ -27,6 +28,9 @@ from .store import ResultStore
 from .sweep import SweepPlan, plan_sweep, run_sweep
 
 __all__ = [
+    "compare",
+    "comparison_markdown",
+    "write_comparison",
     "PATH_SHAPES",
     "PLANES",
     "BASE_TASKS",
@@ -35,6 +39,7 @@ __all__ = [
     "REPORT_SETPOINTS",
     "STATUSES",
     "TASK_KINDS",
+    "Comparison",
     "DaskExecutor",
     "Executor",
     "LocalExecutor",

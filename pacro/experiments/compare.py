@@ -1,0 +1,124 @@
+"""Two sweeps of the same grid, cell by cell: falls, deadline misses and solver time.
+
+The instrument of the robust-control issue: a strategy change is judged on every
+(controller, configuration, horizon, factor) cell against the other sweep, never on totals.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import pandas as pd
+
+from .._io import write_atomic
+from ..exceptions import OutputError
+from .store import ResultStore
+
+CELL = ["controller", "configuration", "horizon", "factor"]
+RUN = [*CELL, "task", "direction", "distance", "orientation", "plane", "radius", "revolutions",
+       "height", "beta", "preset"]  # fmt: skip
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """Sweep A against sweep B on the runs both hold.
+
+    Attributes:
+        name_a: Label of A (its strategy, or its folder).
+        name_b: Label of B.
+        cells: One row per cell: runs, falls of each, runs where only A falls (``a_only``) or
+            only B (``b_only``), A's deadline misses (total and runs with any), solver time
+            of each [s].
+        runs: Runs matched (both sweeps hold them).
+        unmatched: Runs only one of the two holds.
+    """
+
+    name_a: str
+    name_b: str
+    cells: pd.DataFrame
+    runs: int
+    unmatched: int
+
+    @property
+    def worse_cells(self) -> pd.DataFrame:
+        """Cells where A falls more often than B."""
+        return self.cells[self.cells["falls_a"] > self.cells["falls_b"]]
+
+    @property
+    def solver_ratio(self) -> float:
+        """B's total solver time over A's."""
+        return float(self.cells["solver_b_s"].sum() / self.cells["solver_a_s"].sum())
+
+
+def _label(frame: pd.DataFrame, folder: Path) -> str:
+    strategies = frame["strategy"].dropna().unique() if "strategy" in frame else []
+    return str(strategies[0]) if len(strategies) == 1 else folder.name
+
+
+def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
+    """Match the runs of two sweep folders by their settings (all but the strategy).
+
+    Raises:
+        OutputError: A folder holds no records, or the two share no run.
+    """
+    a, b = ResultStore(folder_a).load(), ResultStore(folder_b).load()
+    keys = [c for c in RUN if c in a.columns and c in b.columns]
+    merged = a.merge(b, on=keys, suffixes=("_a", "_b"), how="outer", indicator=True)
+    both = merged[merged["_merge"] == "both"]
+    if both.empty:
+        raise OutputError(str(folder_b), f"no run in common with {folder_a}")
+    fa, fb = both["status_a"] != "ok", both["status_b"] != "ok"
+    marked = both.assign(fa=fa, fb=fb, a_only=fa & ~fb, b_only=fb & ~fa,
+                         missed=both["deadline_misses_a"] > 0)  # fmt: skip
+    cells = marked.groupby(CELL, sort=True).agg(
+        runs=("fa", "size"), falls_a=("fa", "sum"), falls_b=("fb", "sum"),
+        a_only=("a_only", "sum"), b_only=("b_only", "sum"),
+        misses_a=("deadline_misses_a", "sum"), runs_missing_a=("missed", "sum"),
+        solver_a_s=("solver_time_s_a", "sum"), solver_b_s=("solver_time_s_b", "sum"),
+    ).reset_index()  # fmt: skip
+    ints = ["falls_a", "falls_b", "a_only", "b_only", "misses_a", "runs_missing_a"]
+    cells = cells.astype(dict.fromkeys(ints, int))
+    return Comparison(_label(a, Path(folder_a)), _label(b, Path(folder_b)), cells,
+                      len(both), int((merged["_merge"] != "both").sum()))  # fmt: skip
+
+
+def comparison_markdown(c: Comparison, command: str = "") -> str:
+    """The comparison as a Markdown page: verdicts first, then every cell."""
+    t = c.cells
+    a, b = c.name_a, c.name_b
+    deadline = t[(t["factor"] >= 2) | (t["horizon"] <= 10)]
+    lines = [f"<!-- produced by `{command}` -->" if command else "",
+             f"# {a} against {b}, cell by cell", "",
+             f"{c.runs} runs matched ({c.unmatched} unmatched).", "",
+             f"- Falls: {a} {int(t['falls_a'].sum())}, {b} {int(t['falls_b'].sum())}; "
+             f"{a} falls where {b} balances in {int(t['a_only'].sum())} runs, the reverse in "
+             f"{int(t['b_only'].sum())}.",
+             f"- Cells where {a} falls more often than {b}: {len(c.worse_cells)} of {len(t)}"
+             + (": " + ", ".join(f"{r.controller} {r.configuration} H {r.horizon} f {r.factor} "
+                                 f"({r.falls_a} vs {r.falls_b})"
+                                 for r in c.worse_cells.itertuples()) if len(c.worse_cells)
+                else "") + ".",
+             f"- Deadline misses of {a} (solves slower than f x 2 ms) where the goal asks for "
+             f"none (f >= 2, and f = 1 at H <= 10): {int(deadline['misses_a'].sum())} solves "
+             f"in {int(deadline['runs_missing_a'].sum())} of {int(deadline['runs'].sum())} runs.",
+             f"- Total solver time: {a} {t['solver_a_s'].sum():.0f} s, {b} "
+             f"{t['solver_b_s'].sum():.0f} s ({c.solver_ratio:.1f}x).", "",
+             "| controller | configuration | H | f | runs | falls " + a + " | falls " + b +
+             " | only " + a + " falls | only " + b + " falls | deadline misses " + a +
+             " (runs) | solver " + a + " [s] | solver " + b + " [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in t.itertuples():
+        lines.append(f"| {r.controller} | {r.configuration} | {r.horizon} | {r.factor} | "
+                     f"{r.runs} | {r.falls_a} | {r.falls_b} | {r.a_only} | {r.b_only} | "
+                     f"{r.misses_a} ({r.runs_missing_a}) | {r.solver_a_s:.1f} | "
+                     f"{r.solver_b_s:.1f} |")  # fmt: skip
+    return "\n".join(lines).lstrip("\n") + "\n"
+
+
+def write_comparison(folder_a: str | Path, folder_b: str | Path, out: str | Path,
+                     command: str = "") -> Comparison:  # fmt: skip
+    """Compare two sweep folders and write the page to ``out`` (atomically)."""
+    c = compare(folder_a, folder_b)
+    write_atomic(Path(out), comparison_markdown(c, command))
+    return c
