@@ -406,3 +406,25 @@ def test_compare_rejects_folders_without_common_runs(tmp_path):
                                        str(tmp_path / "missing")])
     assert result.exit_code == 2 and "no run records" in result.output
     assert "Traceback" not in result.output
+
+
+def test_expectations_are_computed_from_the_tables():
+    from pacro.experiments.robustness import expectations
+
+    levels = pd.DataFrame({
+        "label": ["a"] * 4, "controller": ["pmpc"] * 4, "strategy": ["fast"] * 4,
+        "factor": ["pendulum_latency_s", "pendulum_latency_s", "joint_noise", "joint_noise"],
+        "level": ["0.004", "0.008", "0.001", "0.003"], "ok": [False, False, True, False],
+        "position_error_m": [0.1] * 4, "angle_error_deg": [1.0] * 4})  # fmt: skip
+    delay = pd.DataFrame({"label": ["a"], "controller": ["pmpc"], "strategy": ["fast"],
+                          "largest delay survived [steps]": [2]})  # fmt: skip
+    goal = pd.DataFrame({"met": [True, False]})
+    lines = expectations({"levels": levels, "delay": delay, "goal": goal})
+    text = "\n".join(lines)
+    assert "1 of 2 runs balance within" in text
+    assert "2 simulation steps (4 ms) late" in text
+    assert "4 ms old" in text and "every task fall" in text
+    assert "noise up to 0.001 rad (1 of 2 runs balance)" in text
+    levels.loc[0, "ok"] = True
+    assert "Pendulum latency: 1 of 2 runs balance (up to 4 ms)" in "\n".join(
+        expectations({"levels": levels, "delay": delay, "goal": goal}))

@@ -28,7 +28,7 @@ stalled in their line search, and more iterations only cost time."""
 FAST_TORQUE_MARGIN = 0.1
 """Share of the torque limits the fast strategy's plans keep free (10 %): on the default
 circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the same error;
-20 % leaves too little to balance the spiral (benchmarks/results/ablations/README.md)."""
+20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
 
 
 @dataclass(frozen=True)

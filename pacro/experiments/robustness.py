@@ -171,6 +171,63 @@ def robustness_tables(frame: pd.DataFrame, pushes: list[PushResult] | None = Non
     return tables
 
 
+def _levels_of(tables: dict[str, pd.DataFrame], factor: str) -> pd.DataFrame:
+    rows = tables["levels"][tables["levels"]["factor"] == factor].copy()
+    rows["value"] = pd.to_numeric(rows["level"], errors="coerce")
+    return rows
+
+
+def expectations(tables: dict[str, pd.DataFrame], sim_dt: float = 0.002) -> list[str]:
+    """What the measurements say a user should expect on the real rig, one line per factor.
+
+    Every statement is computed from the tables (nothing here is a fixed figure).
+    """
+    lines = []
+    goal = tables["goal"]
+    if len(goal):
+        lines.append(f"- Identified friction with a +-10 % pendulum mass: {int(goal['met'].sum())}"
+                     f" of {len(goal)} runs balance within the report's errors.")  # fmt: skip
+    for row in tables["delay"].itertuples(index=False):
+        steps = int(row[-1])
+        lines.append(f"- {row.label} ({row.controller}, {row.strategy}): torques may arrive up "
+                     f"to {steps} simulation steps ({1e3 * steps * sim_dt:.0f} ms) late.")
+    latency = _levels_of(tables, "pendulum_latency_s")
+    if len(latency):
+        failed = latency[~latency["ok"].astype(bool)]
+        if len(failed) == len(latency):
+            lines.append(f"- A pendulum measurement {1e3 * latency['value'].min():.0f} ms old "
+                         "(the smallest latency tried) already makes every task fall: on the "
+                         "rig the pendulum angle has to reach the controller faster than that, "
+                         "or be predicted forward by an estimator (pacro has none yet).")
+        else:
+            ok = latency[latency["ok"].astype(bool)]
+            lines.append(f"- Pendulum latency: {len(ok)} of {len(latency)} runs balance (up to "
+                         f"{1e3 * ok['value'].max():.0f} ms).")
+    rate = _levels_of(tables, "pendulum_rate_hz")
+    if len(rate):
+        ok = rate[rate["ok"].astype(bool)]
+        lines.append(f"- Pendulum measured at a lower rate: {len(ok)} of {len(rate)} runs balance"
+                     + (f" (slowest that balanced: {ok['value'].min():g} Hz)." if len(ok)
+                        else "; none does at the rates tried (down from "
+                             f"{rate['value'].max():g} Hz)."))  # fmt: skip
+    noise = _levels_of(tables, "joint_noise")
+    if len(noise):
+        bad = noise[~noise["ok"].astype(bool)]
+        clean = noise[noise["value"] < bad["value"].min()] if len(bad) else noise
+        lines.append("- Encoder noise: every task balances with noise up to "
+                     f"{clean['value'].max():g} rad" if len(clean) else
+                     "- Encoder noise: even the smallest level tried makes a task fall")
+        lines[-1] += f" ({len(noise) - len(bad)} of {len(noise)} runs balance)."
+    if "pushes" in tables:
+        pushes = tables["pushes"]
+        weakest = pushes.groupby(["label", "controller"])[
+            "largest impulse recovered [N s]"].min()  # fmt: skip
+        lines.append("- Tip pushes recovered in every direction tried: "
+                     + ", ".join(f"{lab} ({c}) {v:.2f} N s" for (lab, c), v in weakest.items())
+                     + ".")
+    return lines
+
+
 def robustness_markdown(tables: dict[str, pd.DataFrame], commands: list[str]) -> str:
     """The robustness page: what the controllers survive, factor by factor."""
     fmt = {"index": False, "floatfmt": ".3g"}
@@ -179,7 +236,8 @@ def robustness_markdown(tables: dict[str, pd.DataFrame], commands: list[str]) ->
              "One factor at a time around each task (H = 20, f = 4, rotated, default preset); "
              "plant-only mismatches: the planner keeps the nominal 0.5 kg, 0.3 m pendulum "
              "and no friction. Errors: setpoints over the last 0.6 s, paths over the whole run.",
-             "", "## Success per factor", "", tables["per_factor"].to_markdown(**fmt), "",
+             "", "## What to expect on the rig", "", *expectations(tables), "",
+             "## Success per factor", "", tables["per_factor"].to_markdown(**fmt), "",
              "![position error against the plant's pendulum error](figures/mismatch.png)", "",
              "## Goal: identified friction and a +-10 % pendulum mass", "",
              "No fall, and a position error within the report's Table III / IV values.", "",
