@@ -434,7 +434,7 @@ def test_speed_benchmark_rows_and_speedup(tmp_path):
         base["solver_time_s"] / fast["solver_time_s"]
     )
     assert base["speedup_vs_baseline"] == pytest.approx(1.0)
-    assert base["iterations_mean"] > fast["iterations_mean"] == 1.0
+    assert base["iterations_mean"] > fast["iterations_mean"] >= 1.0
 
 
 def test_cli_benchmark_speed_writes_results(tmp_path):

@@ -189,8 +189,10 @@ def expectations(tables: dict[str, pd.DataFrame], sim_dt: float = 0.002) -> list
                      f" of {len(goal)} runs balance within the report's errors.")  # fmt: skip
     for row in tables["delay"].itertuples(index=False):
         steps = int(row[-1])
-        lines.append(f"- {row.label} ({row.controller}, {row.strategy}): torques may arrive up "
-                     f"to {steps} simulation steps ({1e3 * steps * sim_dt:.0f} ms) late.")
+        who = f"- {row.label} ({row.controller}, {row.strategy})"
+        lines.append(f"{who}: torques may arrive up to {steps} simulation steps "
+                     f"({1e3 * steps * sim_dt:.0f} ms) late." if steps else
+                     f"{who}: falls with one step ({1e3 * sim_dt:.0f} ms) of actuation delay.")
     latency = _levels_of(tables, "pendulum_latency_s")
     if len(latency):
         failed = latency[~latency["ok"].astype(bool)]
