@@ -1,15 +1,18 @@
 """Ablations of the fast strategy (robustness issue): what each ingredient buys, measured.
 
-Two parts, each writes its rows to ``benchmarks/results/ablations/ablations.json`` (merged by
+Three parts, each writes its rows to ``benchmarks/results/ablations/ablations.json`` (merged by
 name) and rebuilds ``benchmarks/results/ablations/README.md``:
 
 - ``hard``: experiment 1's runs where pacro's former strategy (one real-time iteration per
   solve, no torque margin: ``benchmarks/results/ablations/exp1_*_rti1``) fell and the
   baseline balanced, rerun under each variant of the iteration budget.
+- ``standard``: the 54 PMPC setpoint runs of experiment 1 in the standard configuration at
+  f = 4, where the fast strategy falls more often than the baseline, under variants that each
+  undo one difference to the baseline.
 - ``paths``: the default circle and spiral (rotated, PMPC, H 20, f 4) under each variant of the
   torque margin, the move-suppression (torque-rate) cost, feedback, factor and weights.
 
-Usage: ``python benchmarks/robust_ablations.py hard|paths [--variant NAME ...]
+Usage: ``python benchmarks/robust_ablations.py hard|standard|paths [--variant NAME ...]
 [--controller mpc,pmpc]`` (two runs in parallel, each pinned to one core, as the speed
 benchmark).
 """
@@ -37,6 +40,16 @@ HARD_VARIANTS = {
     "it10 + guard 0.6": ({"deadline_guard": True}, {}, {}),
     "it3": ({"max_iterations": 3}, {}, {}),
     "it10, 3-step line search": ({"line_search": (1.0, 0.5, 0.25)}, {}, {}),
+}
+STANDARD_VARIANTS = {
+    "default": ({}, {}, {}),
+    "no margin": ({}, {"torque_margin": 0.0}, {}),
+    "no feedback": ({"feedback": False}, {}, {}),
+    "converged (30 it, th_stop 5e-5)": ({"max_iterations": 30, "stop_threshold": 5e-5}, {}, {}),
+    "converged, no feedback": ({"max_iterations": 30, "stop_threshold": 5e-5,
+                                "feedback": False}, {}, {}),
+    "hinge penalty 1e10": ({}, {"hinge_penalty": 1e10}, {}),
+    "tip weight /10": ({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
 }
 PATH_VARIANTS = {
     "default": ({}, {}, {}),
@@ -98,6 +111,15 @@ def hard_specs(controller: str) -> list[dict]:
             for r in m.itertuples()]  # fmt: skip
 
 
+def standard_specs() -> list[dict]:
+    """Experiment 1's PMPC setpoints in the standard configuration at f = 4 (3 H x 18)."""
+    from pacro.experiments import REPORT_HORIZONS, REPORT_SETPOINTS
+
+    return [{"task": "setpoint", "controller": "pmpc", "configuration": "standard",
+             "horizon": h, "factor": 4, "direction": d, "distance": dist, "orientation": o}
+            for h in REPORT_HORIZONS for d, dist, o in REPORT_SETPOINTS]  # fmt: skip
+
+
 def path_specs() -> list[dict]:
     """The default circle and spiral of ``pacro run-circle`` / ``pacro run-spiral``."""
     return [{"task": "circle", "plane": "xz", "radius": 0.1, "revolutions": 4},
@@ -110,6 +132,14 @@ def _table(rows: list[dict], part: str) -> list[str]:
 
     d = pd.DataFrame(rows)
     lines = []
+    if part == "standard":
+        lines += ["| variant | falls H 5 / 10 / 20 (of 18 each) | solver time [s] |",
+                  "|---|---|---|"]  # fmt: skip
+        for v, g in d.groupby("variant", sort=False):
+            per_h = g.groupby("horizon")["fell"].sum()
+            lines.append(f"| {v} | {' / '.join(str(int(per_h.get(h, 0))) for h in (5, 10, 20))}"
+                         f" | {g.solver_time_s.sum():.1f} |")
+        return lines
     if part == "hard":
         lines += ["| controller | variant | runs | falls | deadline misses (runs) | mean "
                   "iterations | solver time [s] |", "|---|---|---|---|---|---|---|"]  # fmt: skip
@@ -130,7 +160,7 @@ def _table(rows: list[dict], part: str) -> list[str]:
 
 def write_page(data: dict) -> None:
     """``README.md`` from every part recorded so far."""
-    lines = ["<!-- produced by `python benchmarks/robust_ablations.py hard|paths` -->",
+    lines = ["<!-- produced by `python benchmarks/robust_ablations.py hard|standard|paths` -->",
              "# Ablations of the fast strategy", ""]  # fmt: skip
     if "hard" in data:
         lines += ["## Iteration budget on the hard runs of experiment 1", "",
@@ -138,6 +168,13 @@ def write_page(data: dict) -> None:
                   "iteration per solve, no torque margin; full grids in `exp1_*_rti1/`) fell "
                   "and the baseline balanced; two runs in parallel, each pinned to one core.",
                   "", *_table(data["hard"], "hard"), ""]  # fmt: skip
+    if "standard" in data:
+        lines += ["## PMPC in the standard configuration at f = 4", "",
+                  "Experiment 1's 54 PMPC setpoint runs (standard, f = 4), where the fast "
+                  "strategy falls more often than the baseline (10 / 10 / 7 falls at H 5 / 10 / "
+                  "20, `experiments/exp1_pmpc_baseline_default`); each variant undoes one "
+                  "difference to the baseline.", "", *_table(data["standard"], "standard"),
+                  ""]  # fmt: skip
     if "paths" in data:
         lines += ["## Torque smoothness on the default circle and spiral", "",
                   "Rotated configuration, PMPC, H 20, f 4, default preset.", "",
@@ -147,11 +184,12 @@ def write_page(data: dict) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("part", choices=("hard", "paths"))
+    parser.add_argument("part", choices=("hard", "standard", "paths"))
     parser.add_argument("--variant", action="append", help="variant names (default: all)")
     parser.add_argument("--controller", default="mpc,pmpc")
     args = parser.parse_args(argv)
-    variants = HARD_VARIANTS if args.part == "hard" else PATH_VARIANTS
+    variants = {"hard": HARD_VARIANTS, "standard": STANDARD_VARIANTS,
+                "paths": PATH_VARIANTS}[args.part]  # fmt: skip
     names = args.variant or list(variants)
     unknown = sorted(set(names) - set(variants))
     if unknown:
@@ -159,6 +197,8 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     if args.part == "hard":
         specs = [s for c in args.controller.split(",") for s in hard_specs(c)]
+    elif args.part == "standard":
+        specs = standard_specs()
     else:
         specs = path_specs()
     jobs = [{"spec": s, "name": n, "variant": variants[n]} for n in names for s in specs]
