@@ -195,8 +195,13 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         print(f"unknown variant(s) {unknown}; choose from {list(variants)}", file=sys.stderr)
         return 2
+    controllers = args.controller.split(",")
+    if not set(controllers) <= {"mpc", "pmpc"}:
+        print(f"unknown controller in {args.controller!r}; choose from mpc, pmpc",
+              file=sys.stderr)
+        return 2
     if args.part == "hard":
-        specs = [s for c in args.controller.split(",") for s in hard_specs(c)]
+        specs = [s for c in controllers for s in hard_specs(c)]
     elif args.part == "standard":
         specs = standard_specs()
     else:

@@ -428,3 +428,14 @@ def test_expectations_are_computed_from_the_tables():
     levels.loc[0, "ok"] = True
     assert "Pendulum latency: 1 of 2 runs balance (up to 4 ms)" in "\n".join(
         expectations({"levels": levels, "delay": delay, "goal": goal}))
+
+
+def test_compare_reports_a_malformed_record_in_one_line(tmp_path):
+    _fake_sweep(tmp_path / "a", "fast", ["ok"], [0])
+    _fake_sweep(tmp_path / "b", "baseline", ["ok"], [0])
+    (tmp_path / "b" / "records" / "broken.json").write_text("{not json")
+    result = CliRunner().invoke(main, ["sweep", "compare", str(tmp_path / "a"),
+                                       str(tmp_path / "b")])
+    assert result.exit_code == 2 and "broken.json: not a run record" in result.output
+    assert "Traceback" not in result.output and len(result.output.strip().splitlines()) == 1
+    assert not (tmp_path / "a" / "comparison.md").exists()

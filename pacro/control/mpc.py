@@ -47,8 +47,9 @@ class MpcSettings:
             jitter [-].
         deadline_guard: Fast: enforce ``deadline_share`` with the clock (off by default).
             A solve then depends on the machine's speed wherever the guard cuts it (counted
-            in :attr:`SolveStats.cuts`); off, every run is bit-reproducible. On experiment
-            1's grid the cut solves are the ones balancing needs
+            in :attr:`SolveStats.cuts`); off, every run is bit-reproducible. On the 145
+            experiment-1 MPC runs where one iteration per solve fell and the baseline
+            balanced, the guarded budget falls in 69, the unguarded one in 4
             (benchmarks/results/ablations/README.md).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
@@ -252,7 +253,6 @@ class MpcController:
         self._last_solve_step = n_total - 1 - int(self._offsets[-1])
         self._guard = settings.strategy == "fast" and settings.deadline_guard
         self._budget_s = settings.deadline_share * settings.node_dt
-        self._iters = 0
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
 
     # -- internals --------------------------------------------------------------------------
@@ -274,8 +274,10 @@ class MpcController:
         if self.handles.plan is not None and self._state_plan is not None:
             self.handles.plan.reference = self._state_plan[sim_step + self._offsets[-1]]
 
-    def _iterate(self, xs: list, us: list, iterations: int, deadline: float) -> None:
+    def _iterate(self, xs: list, us: list, iterations: int, deadline: float) -> int:
         """One iteration per call until converged, capped, or the next would miss ``deadline``.
+
+        Returns the iterations done.
 
         Continuing a solve with the previous iterate, its feasibility and regularisation is
         the same iteration a longer solve would take next (plus one rollout).
@@ -290,10 +292,11 @@ class MpcController:
                 break
             solver.solve(solver.xs, solver.us, 1, solver.isFeasible, solver.preg)
             n, now = n + 1, time.perf_counter()
-        self._iters = n
+        return n
 
     def _solve(self, x: np.ndarray, sim_step: int, iterations: int, warm: bool,
-               deadline: float | None = None) -> None:  # fmt: skip
+               deadline: float | None = None) -> int:  # fmt: skip
+        """Solve from state ``x`` at ``sim_step``; returns the iterations done."""
         self._set_references(sim_step)
         self.problem.x0 = x
         if warm:  # shift the previous solution by one node
@@ -305,9 +308,9 @@ class MpcController:
             us = [self.factory.u_ref] * self.settings.horizon
         if deadline is None:
             self.solver.solve(xs, us, iterations, False)
-            self._iters = int(self.solver.iter)
+            done = int(self.solver.iter)
         else:
-            self._iterate(xs, us, iterations, deadline)
+            done = self._iterate(xs, us, iterations, deadline)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
         self._u0[:] = self._us[0]
@@ -317,6 +320,7 @@ class MpcController:
             f = self.settings.factor
             for j in range(f + 1):  # nominal states between this solve and the next
                 self._x_nominal[j] = x + (j / f) * (x_next - x)
+        return done
 
     # -- public API -------------------------------------------------------------------------
     def reset(self, x0: np.ndarray) -> None:
@@ -341,9 +345,9 @@ class MpcController:
             sim_step = min(int(round(t / self.settings.sim_dt)), self._last_solve_step)
             self._set_rate_reference()
             deadline = start + self._budget_s if self._guard else None
-            self._solve(x, sim_step, self.settings.iterations, True, deadline)
+            done = self._solve(x, sim_step, self.settings.iterations, True, deadline)
             self.stats.times.append(time.perf_counter() - start)
-            self.stats.iterations.append(self._iters)
+            self.stats.iterations.append(done)
             self.stats.costs.append(float(self.solver.cost))
             self._u[:] = self._u0[:N_ARM]
         elif self.settings.use_feedback:

@@ -113,12 +113,19 @@ class ResultStore:
         """Every record as one table (rows sorted by their settings, so the table is stable).
 
         Raises:
-            OutputError: The folder holds no records.
+            OutputError: The folder holds no records, or a record is not JSON.
         """
         files = sorted(self.records_dir.glob("*.json"))
         if not files:
             raise OutputError(str(self.root), f"no run records in {self.records_dir}")
-        frame = pd.DataFrame([json.loads(f.read_text()) for f in files])
+        records = []
+        for f in files:
+            try:
+                records.append(json.loads(f.read_text()))
+            except json.JSONDecodeError as e:
+                raise OutputError(str(f), f"not a run record ({e.msg}, line {e.lineno}); "
+                                  "delete it and rerun the sweep to redo that run") from e
+        frame = pd.DataFrame(records)
         first = [c for c in FIRST_COLUMNS if c in frame.columns]
         frame = frame[first + sorted(c for c in frame.columns if c not in first)]
         order = [c for c in ("task", "controller", "strategy", "preset", "configuration",
