@@ -31,41 +31,69 @@ ROOT = Path(__file__).resolve().parent / "results"
 OUT = ROOT / "ablations"
 GRID_KEYS = ("configuration", "horizon", "factor", "direction", "distance", "orientation")
 
-# name -> (MpcSettings overrides, ProblemSettings overrides, CostWeights overrides)
+# name -> (MpcSettings overrides, ProblemSettings overrides, CostWeights overrides of the MPC,
+# CostWeights overrides of the offline plan). Weights start from the fast strategy's presets
+# (CostWeights.smooth_setpoint / smooth_tracking); REPORT_* turn them back into the report's
+# (setpoint / tracking), the base of every row measured before the smooth presets.
+REPORT_MPC = {"acceleration": 0.0, "upright": 1e3, "terminal_upright": 1e4}
+REPORT_SETPOINT_PLAN = {"acceleration": 0.0}
+R = "report weights: "
+
+
+def _report(mpc: dict, prob: dict, weights: dict | None = None, plan: dict | None = None):
+    """A variant on top of the report's weights (the fast strategy before the smooth presets)."""
+    return mpc, prob, {**REPORT_MPC, **(weights or {})}, {**REPORT_MPC, **(plan or {})}
+
+
 HARD_VARIANTS = {
-    "rti1": ({"max_iterations": 1}, {"torque_margin": 0.0}, {}),
-    "rti1+margin": ({"max_iterations": 1}, {}, {}),
-    "it10 (default)": ({}, {}, {}),
-    "it10, no margin": ({}, {"torque_margin": 0.0}, {}),
-    "it10 + guard 0.6": ({"deadline_guard": True}, {}, {}),
-    "it3": ({"max_iterations": 3}, {}, {}),
-    "it10, 3-step line search": ({"line_search": (1.0, 0.5, 0.25)}, {}, {}),
+    R + "rti1": _report({"max_iterations": 1}, {"torque_margin": 0.0}),
+    R + "rti1+margin": _report({"max_iterations": 1}, {}),
+    R + "it10": _report({}, {}),
+    R + "it10 + guard 0.6": _report({"deadline_guard": True}, {}),
+    R + "it3": _report({"max_iterations": 3}, {}),
+    R + "it10, 3-step line search": _report({"line_search": (1.0, 0.5, 0.25)}, {}),
+    "default (smooth presets)": ({}, {}, {}, {}),
+    "smooth + guard 0.6": ({"deadline_guard": True}, {}, {}, {}),
+    "smooth, rti1": ({"max_iterations": 1}, {}, {}, {}),
 }
 STANDARD_VARIANTS = {
-    "default": ({}, {}, {}),
-    "no margin": ({}, {"torque_margin": 0.0}, {}),
-    "no feedback": ({"feedback": False}, {}, {}),
-    "converged (30 it, th_stop 5e-5)": ({"max_iterations": 30, "stop_threshold": 5e-5}, {}, {}),
-    "converged, no feedback": ({"max_iterations": 30, "stop_threshold": 5e-5,
-                                "feedback": False}, {}, {}),
-    "hinge penalty 1e10": ({}, {"hinge_penalty": 1e10}, {}),
-    "tip weight /10": ({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
+    R + "default": _report({}, {}),
+    R + "no margin": _report({}, {"torque_margin": 0.0}),
+    R + "no feedback": _report({"feedback": False}, {}),
+    R + "converged (30 it, th_stop 5e-5)": _report({"max_iterations": 30,
+                                                    "stop_threshold": 5e-5}, {}),
+    R + "converged, no feedback": _report({"max_iterations": 30, "stop_threshold": 5e-5,
+                                           "feedback": False}, {}),
+    R + "hinge penalty 1e10": _report({}, {"hinge_penalty": 1e10}),
+    R + "tip weight /10": _report({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
+    "default (smooth presets)": ({}, {}, {}, {}),
+    "smooth, report's tilt weights": ({}, {}, {"upright": 1e3, "terminal_upright": 1e4}, {}),
+    "smooth, no acceleration cost": ({}, {}, {"acceleration": 0.0}, {"acceleration": 0.0}),
 }
 PATH_VARIANTS = {
-    "default": ({}, {}, {}),
-    "rti1, no margin (former fast)": ({"max_iterations": 1}, {"torque_margin": 0.0}, {}),
-    "no margin": ({}, {"torque_margin": 0.0}, {}),
-    "margin 0.2": ({}, {"torque_margin": 0.2}, {}),
-    "torque rate 1e-3": ({}, {"torque_rate": 1e-3}, {}),
-    "torque rate 1": ({}, {"torque_rate": 1.0}, {}),
-    "torque rate 100": ({}, {"torque_rate": 100.0}, {}),
-    "no feedback": ({"feedback": False}, {}, {}),
-    "f 2": ({"factor": 2}, {}, {}),
-    "control weight x10": ({}, {}, {"control": 1e-2}),
-    "tip weight /10": ({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
-    "velocity weights x10": ({}, {}, {"arm_velocity": 1.0, "pendulum_velocity": 1.0,
-                                      "terminal_velocity": 10.0}),
-    "no angle barrier": ({}, {}, {"angle_barrier": 0.0}),
+    R + "default": _report({}, {}),
+    R + "rti1, no margin (former fast)": _report({"max_iterations": 1}, {"torque_margin": 0.0}),
+    R + "no margin": _report({}, {"torque_margin": 0.0}),
+    R + "margin 0.2": _report({}, {"torque_margin": 0.2}),
+    R + "torque rate 1e-3": _report({}, {"torque_rate": 1e-3}),
+    R + "torque rate 1": _report({}, {"torque_rate": 1.0}),
+    R + "torque rate 100": _report({}, {"torque_rate": 100.0}),
+    R + "no feedback": _report({"feedback": False}, {}),
+    R + "f 2": _report({"factor": 2}, {}),
+    R + "control weight x10": _report({}, {}, {"control": 1e-2}),
+    R + "tip weight /10": _report({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
+    R + "velocity weights x10": _report({}, {}, {"arm_velocity": 1.0, "pendulum_velocity": 1.0,
+                                                 "terminal_velocity": 10.0}),
+    R + "no angle barrier": _report({}, {}, {"angle_barrier": 0.0}),
+    "default (smooth presets)": ({}, {}, {}, {}),
+    "smooth, no acceleration cost": ({}, {}, {"acceleration": 0.0}, {"acceleration": 0.0}),
+    "smooth, report's tilt weights": ({}, {}, {"upright": 1e3, "terminal_upright": 1e4},
+                                      {"upright": 1e3, "terminal_upright": 1e4}),
+    "smooth, terminal tilt 1e4": ({}, {}, {"terminal_upright": 1e4}, {"terminal_upright": 1e4}),
+    "smooth, acceleration 1e-2": ({}, {}, {"acceleration": 1e-2}, {"acceleration": 1e-2}),
+    "smooth, acceleration 1e-4": ({}, {}, {"acceleration": 1e-4}, {"acceleration": 1e-4}),
+    "smooth, no feedback": ({"feedback": False}, {}, {}, {}),
+    "smooth, f 2": ({"factor": 2}, {}, {}, {}),
 }  # fmt: skip
 
 
@@ -78,15 +106,21 @@ def _run(job: dict) -> dict:
     from pacro.experiments import RunSpec
 
     spec = RunSpec(**job["spec"])
-    mpc_over, prob_over, weight_over = job["variant"]
+    mpc_over, prob_over, weight_over, plan_over = job["variant"]
     config = spec.run_config()
     mpc = replace(config.mpc, **mpc_over)
     task = spec.build_task()
+    setpoint = isinstance(task, SetpointTask)
     if prob_over or weight_over:
-        plain_setpoint = spec.controller == "mpc" and isinstance(task, SetpointTask)
-        weights = CostWeights.setpoint() if plain_setpoint else CostWeights.tracking()
+        weights = (CostWeights.smooth_setpoint() if setpoint and spec.controller == "mpc"
+                   else CostWeights.smooth_tracking())  # fmt: skip
         mpc = replace(mpc, problem=replace(mpc.problem_settings, **prob_over))
         config = replace(config, weights=replace(weights, **weight_over))
+    if plan_over:
+        plan = CostWeights.smooth_setpoint() if setpoint else CostWeights.smooth_tracking()
+        if setpoint:  # the setpoint plan keeps its tilt weights: only the acceleration differs
+            plan_over = {k: v for k, v in plan_over.items() if k == "acceleration"}
+        config = replace(config, preplan_weights=replace(plan, **plan_over))
     result = run(task, replace(config, mpc=mpc))
     m = result.metrics
     return {**job["spec"], "variant": job["name"], "fell": result.fell,
@@ -161,7 +195,13 @@ def _table(rows: list[dict], part: str) -> list[str]:
 def write_page(data: dict) -> None:
     """``README.md`` from every part recorded so far."""
     lines = ["<!-- produced by `python benchmarks/robust_ablations.py hard|standard|paths` -->",
-             "# Ablations of the fast strategy", ""]  # fmt: skip
+             "# Ablations of the fast strategy", "",
+             "Rows marked *report weights:* use the report's cost weights "
+             "(`CostWeights.setpoint` / `tracking`), the fast strategy's default before its "
+             "smooth presets (`CostWeights.smooth_setpoint` / `smooth_tracking`: a joint-"
+             "acceleration cost of 1e-3 about the plan's accelerations, tilt weights 100 / "
+             "100 instead of 1e3 / 1e4 on paths and PMPC's online problem); the other rows "
+             "start from the smooth presets.", ""]  # fmt: skip
     if "hard" in data:
         lines += ["## Iteration budget on the hard runs of experiment 1", "",
                   "Runs of experiment 1 (default preset) where the former fast strategy (one "
@@ -171,9 +211,9 @@ def write_page(data: dict) -> None:
     if "standard" in data:
         lines += ["## PMPC in the standard configuration at f = 4", "",
                   "Experiment 1's 54 PMPC setpoint runs (standard, f = 4), where the fast "
-                  "strategy falls more often than the baseline (10 / 10 / 7 falls at H 5 / 10 / "
-                  "20, `experiments/exp1_pmpc_baseline_default`); each variant undoes one "
-                  "difference to the baseline.", "", *_table(data["standard"], "standard"),
+                  "strategy with the report's weights fell more often than the baseline (10 / "
+                  "10 / 7 falls at H 5 / 10 / 20, `experiments/exp1_pmpc_baseline_default`); "
+                  "each variant changes one thing.", "", *_table(data["standard"], "standard"),
                   ""]  # fmt: skip
     if "paths" in data:
         lines += ["## Torque smoothness on the default circle and spiral", "",

@@ -231,6 +231,11 @@ class MpcController:
             self._state_plan = np.vstack([plan, pad])[:n_total]
         dts = [k * settings.sim_dt for k in factors]
         self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
+        # Acceleration references: the plan's mean acceleration over each node (else zero).
+        nv = factory.model.nv
+        self._v_plan = None if self._state_plan is None else self._state_plan[:, -nv:].copy()
+        self._node_dts = np.asarray(dts)
+        self._a_ref = np.zeros(nv)
         f = settings.factor
         self.solver = crocoddyl.SolverBoxFDDP(self.problem)
         if settings.line_search is not None:
@@ -263,6 +268,12 @@ class MpcController:
         if self.pmpc:
             for k, activation in enumerate(self.handles.angle):
                 activation.bounds = self._angle_bounds[sim_step + offsets[k]]
+        if self._v_plan is not None:
+            v, a = self._v_plan, self._a_ref
+            for k, residual in enumerate(self.handles.acceleration):
+                np.subtract(v[sim_step + offsets[k + 1]], v[sim_step + offsets[k]], out=a)
+                a /= self._node_dts[k]
+                residual.reference = a
         self._set_terminal(sim_step)
 
     def _set_rate_reference(self) -> None:

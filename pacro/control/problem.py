@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import crocoddyl
 import numpy as np
@@ -17,6 +17,11 @@ TIP_FRAME = "pendulum_tip"
 PIVOT_FRAME = "pendulum_base"
 N_ARM = 4
 JOINT_BARRIERS = ("log", "quadratic", "none")
+
+
+SMOOTH_ACCELERATION = 1e-3  # [s^4/rad^2]
+SMOOTH_UPRIGHT = 100.0  # [1/rad^2]
+SMOOTH_TERMINAL_UPRIGHT = 100.0  # [1/rad^2]
 
 
 @dataclass(frozen=True)
@@ -38,6 +43,11 @@ class CostWeights:
         terminal_velocity: Terminal weight on all joint velocities [s^2/rad^2].
         terminal_plan: PMPC: terminal weight on the distance to the preplanned state at the end
             of the horizon (information beyond the horizon; 0: off) [-].
+        acceleration: Joint accelerations (arm and hinges) of every running node about a
+            reference: the preplanned accelerations in PMPC's online problem, zero elsewhere
+            (0: off) [s^4/rad^2]. A correction costs in proportion to the square of its
+            frequency, so the ringing that cheap torques allow is damped while slow motion
+            stays nearly free.
     """
 
     tip: float = 5e3
@@ -53,6 +63,7 @@ class CostWeights:
     terminal_upright: float = 1e4
     terminal_velocity: float = 10.0
     terminal_plan: float = 0.0
+    acceleration: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
@@ -81,6 +92,28 @@ class CostWeights:
             angle_barrier=1e4,
             terminal_plan=100.0,
         )
+
+    @classmethod
+    def smooth_setpoint(cls) -> CostWeights:
+        """The fast strategy's offline plan to a setpoint: :meth:`setpoint` plus the
+        acceleration cost (plain MPC on a setpoint keeps :meth:`setpoint`: an acceleration
+        cost about zero slows its approach)."""
+        return replace(cls.setpoint(), acceleration=SMOOTH_ACCELERATION)
+
+    @classmethod
+    def smooth_tracking(cls) -> CostWeights:
+        """The fast strategy's tracking preset: :meth:`tracking`, smooth and tilt-tolerant.
+
+        Adds the acceleration cost and lowers the tilt weights (running 1e3 -> 100, terminal
+        1e4 -> 100): a path is followed by tilting the pendulum; a heavy tilt cost, at the
+        end of the horizon above all, makes the optimum buy uprightness with fast arm
+        motion, torques that switch between the limits in bursts (the clipped angle
+        barrier still bounds PMPC's tilt by the plan's). Measured on the default circle
+        and spiral and experiment 1's standard PMPC runs in
+        ``benchmarks/results/ablations/README.md``.
+        """
+        return replace(cls.tracking(), acceleration=SMOOTH_ACCELERATION,
+                       upright=SMOOTH_UPRIGHT, terminal_upright=SMOOTH_TERMINAL_UPRIGHT)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -158,12 +191,15 @@ class NodeHandles:
             ``terminal_plan`` weight), else ``None``.
         rate: First node's control residual towards the last applied torque (with a
             ``torque_rate`` weight), else ``None``.
+        acceleration: Joint-acceleration residual of each running node (with an
+            ``acceleration`` weight), else empty; references default to zero.
     """
 
     tip: list = field(default_factory=list)
     angle: list = field(default_factory=list)
     plan: object = None
     rate: object = None
+    acceleration: list = field(default_factory=list)
 
 
 class ProblemFactory:
@@ -294,14 +330,26 @@ class ProblemFactory:
         node.differential.costs.addCost("torque_rate", cost, self.settings.torque_rate)
         return residual
 
+    def _add_acceleration_cost(self, costs):
+        """Add the joint-acceleration cost to a running node's sum; returns its residual."""
+        residual = crocoddyl.ResidualModelJointAcceleration(
+            self.state, np.zeros(self.model.nv), self.nu
+        )
+        costs.addCost("acceleration", crocoddyl.CostModelResidual(self.state, residual),
+                      self.settings.weights.acceleration)  # fmt: skip
+        return residual
+
     def _node(self, dt: float, terminal: bool, with_angle_barrier: bool, velocity_penalty: float):
         costs, tip, angle = self._costs(terminal, with_angle_barrier, velocity_penalty)
+        acceleration = None
+        if not terminal and self.settings.weights.acceleration > 0:
+            acceleration = self._add_acceleration_cost(costs)
         dam = crocoddyl.DifferentialActionModelFreeFwdDynamics(self.state, self.actuation, costs)
         node = crocoddyl.IntegratedActionModelEuler(dam, 0.0 if terminal else dt)
         # The integrated model copies the bounds at construction and the DAM takes them from the
         # wrong joints when nu < nv: set them here, on the model the solver sees.
         node.u_lb, node.u_ub = self.u_lb, self.u_ub
-        return node, tip, angle
+        return node, tip, angle, acceleration
 
     def build(self, n_nodes: int, dt: float | list[float], *, with_angle_barrier: bool = False,
               velocity_penalty: float = 0.0):  # fmt: skip
@@ -324,14 +372,17 @@ class ProblemFactory:
         handles = NodeHandles()
         running = []
         for node_dt in dts:
-            node, tip, angle = self._node(node_dt, False, with_angle_barrier, velocity_penalty)
+            node, tip, angle, acceleration = self._node(node_dt, False, with_angle_barrier,
+                                                        velocity_penalty)  # fmt: skip
             if not running and self.settings.torque_rate > 0:
                 handles.rate = self._add_rate_cost(node)
             running.append(node)
             handles.tip.append(tip)
             if angle is not None:
                 handles.angle.append(angle)
-        terminal, tip, handles.plan = self._node(dts[-1], True, with_angle_barrier, 0.0)
+            if acceleration is not None:
+                handles.acceleration.append(acceleration)
+        terminal, tip, handles.plan, _ = self._node(dts[-1], True, with_angle_barrier, 0.0)
         handles.tip.append(tip)
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
         # Once any Python-derived model exists in the process, Crocoddyl runs single-threaded

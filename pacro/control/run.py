@@ -33,16 +33,18 @@ class RunConfig:
         preset: Model preset (``"default"`` or ``"report"``).
         controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
         mpc: Receding-horizon settings (horizon, factor, strategy, ...). Plain MPC on a path
-            with the fast strategy and no explicit iterations or tail gets a stretched horizon
-            and three iterations per step (it has no plan to look ahead with).
+            with the fast strategy and no explicit tail gets a stretched horizon (it has no
+            plan to look ahead with).
         preplan: Offline plan settings (PMPC only). ``None``: the report's choice for the
             task (setpoints: velocity penalty 0.5, crop at step 1500; paths: neither).
         weights: Cost weights; ``None``: those of ``mpc.problem`` if it is given, else
             :meth:`CostWeights.setpoint` for plain MPC on a setpoint and
-            :meth:`CostWeights.tracking` otherwise.
+            :meth:`CostWeights.tracking` otherwise (:meth:`CostWeights.smooth_tracking`
+            with the fast strategy).
         preplan_weights: Cost weights of the offline plan; ``None``:
             :meth:`CostWeights.setpoint` for setpoints (a gentle plan that the velocity
-            penalty smooths further), :meth:`CostWeights.tracking` for paths.
+            penalty smooths further), :meth:`CostWeights.tracking` for paths (with the
+            fast strategy their ``smooth_`` versions).
         duration: Simulated time [s] (a file task uses the file's duration).
         fall_angle_deg: Tilt that counts as a fall [deg].
         model: Model options (pendulum, torque limits, friction) of planner and plant alike.
@@ -129,14 +131,20 @@ def _weights(task: Task, config: RunConfig) -> CostWeights:
     if config.mpc.problem is not None:  # an explicit formulation brings its own weights
         return config.mpc.problem.weights
     if config.controller == "mpc" and isinstance(task, SetpointTask):
+        # An acceleration cost about zero slows plain MPC's approach to the setpoint: the
+        # median final error of experiment 1's cells grows up to 10x (it keeps no falls).
         return CostWeights.setpoint()
-    return CostWeights.tracking()
+    smooth = config.mpc.strategy == "fast"
+    return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
 
 
 def _preplan_weights(task: Task, config: RunConfig) -> CostWeights:
     if config.preplan_weights is not None:
         return config.preplan_weights
-    return CostWeights.setpoint() if isinstance(task, SetpointTask) else CostWeights.tracking()
+    smooth = config.mpc.strategy == "fast"
+    if isinstance(task, SetpointTask):
+        return CostWeights.smooth_setpoint() if smooth else CostWeights.setpoint()
+    return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
 
 
 def _preplan_settings(task: Task, config: RunConfig) -> PreplanSettings:
