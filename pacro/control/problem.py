@@ -95,9 +95,11 @@ class CostWeights:
 
     @classmethod
     def smooth_setpoint(cls) -> CostWeights:
-        """The fast strategy's offline plan to a setpoint: :meth:`setpoint` plus the
-        acceleration cost (plain MPC on a setpoint keeps :meth:`setpoint`: an acceleration
-        cost about zero slows its approach)."""
+        """The fast strategy's offline plan to a setpoint: :meth:`setpoint` plus acceleration.
+
+        Plain MPC on a setpoint keeps :meth:`setpoint`: an acceleration cost about zero slows
+        its approach.
+        """
         return replace(cls.setpoint(), acceleration=SMOOTH_ACCELERATION)
 
     @classmethod
@@ -112,8 +114,12 @@ class CostWeights:
         and spiral and experiment 1's standard PMPC runs in
         ``benchmarks/results/ablations/README.md``.
         """
-        return replace(cls.tracking(), acceleration=SMOOTH_ACCELERATION,
-                       upright=SMOOTH_UPRIGHT, terminal_upright=SMOOTH_TERMINAL_UPRIGHT)  # fmt: skip
+        return replace(
+            cls.tracking(),
+            acceleration=SMOOTH_ACCELERATION,
+            upright=SMOOTH_UPRIGHT,
+            terminal_upright=SMOOTH_TERMINAL_UPRIGHT,
+        )
 
 
 @dataclass(frozen=True)
