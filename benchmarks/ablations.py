@@ -44,7 +44,8 @@ def _row(label: str, result) -> dict:
 
 def main() -> None:
     rows = []
-    for controller, weights in (("pmpc", CostWeights.tracking()), ("mpc", CostWeights.setpoint())):
+    pmpc_weights = CostWeights.smooth_tracking()  # the fast strategy's, as in a default run
+    for controller, weights in (("pmpc", pmpc_weights), ("mpc", CostWeights.setpoint())):
         for actuation in ("penalized", "selection", "full"):
             mpc = MpcSettings(problem=ProblemSettings(actuation=actuation, weights=weights))
             result = run(TASK, RunConfig(controller=controller, mpc=mpc))
@@ -67,7 +68,7 @@ def main() -> None:
         rows.append(_row(f"(c) mpc, joint barrier={barrier}", result))
         print(rows[-1], flush=True)
     for plan_weight in (100.0, 0.0):
-        weights = replace(CostWeights.tracking(), terminal_plan=plan_weight)
+        weights = replace(pmpc_weights, terminal_plan=plan_weight)
         result = run(CircleTask(), RunConfig(weights=weights))
         rows.append(_row(f"(d) pmpc circle, terminal_plan={plan_weight:g}", result))
         print(rows[-1], flush=True)

@@ -1,6 +1,6 @@
 """Ablations of the fast strategy (robustness issue): what each ingredient buys, measured.
 
-Three parts, each writes its rows to ``benchmarks/results/ablations/ablations.json`` (merged by
+Four parts, each writes its rows to ``benchmarks/results/ablations/ablations.json`` (merged by
 name) and rebuilds ``benchmarks/results/ablations/README.md``:
 
 - ``hard``: experiment 1's runs where pacro's former strategy (one real-time iteration per
@@ -9,10 +9,12 @@ name) and rebuilds ``benchmarks/results/ablations/README.md``:
 - ``standard``: the 54 PMPC setpoint runs of experiment 1 in the standard configuration at
   f = 4, where the fast strategy falls more often than the baseline, under variants that each
   undo one difference to the baseline.
+- ``short``: experiment 1's PMPC setpoints with a look-ahead below 40 ms, the smooth presets
+  forced against the default (which keeps the report's weights there).
 - ``paths``: the default circle and spiral (rotated, PMPC, H 20, f 4) under each variant of the
   torque margin, the move-suppression (torque-rate) cost, feedback, factor and weights.
 
-Usage: ``python benchmarks/robust_ablations.py hard|standard|paths [--variant NAME ...]
+Usage: ``python benchmarks/robust_ablations.py hard|standard|short|paths [--variant NAME ...]
 [--controller mpc,pmpc]`` (two runs in parallel, each pinned to one core, as the speed
 benchmark).
 """
@@ -52,9 +54,8 @@ HARD_VARIANTS = {
     R + "it10 + guard 0.6": _report({"deadline_guard": True}, {}),
     R + "it3": _report({"max_iterations": 3}, {}),
     R + "it10, 3-step line search": _report({"line_search": (1.0, 0.5, 0.25)}, {}),
-    "default (smooth presets)": ({}, {}, {}, {}),
-    "smooth + guard 0.6": ({"deadline_guard": True}, {}, {}, {}),
-    "smooth, rti1": ({"max_iterations": 1}, {}, {}, {}),
+    "default": ({}, {}, {}, {}),
+    "default + guard 0.6": ({"deadline_guard": True}, {}, {}, {}),
 }
 STANDARD_VARIANTS = {
     R + "default": _report({}, {}),
@@ -66,7 +67,7 @@ STANDARD_VARIANTS = {
                                            "feedback": False}, {}),
     R + "hinge penalty 1e10": _report({}, {"hinge_penalty": 1e10}),
     R + "tip weight /10": _report({}, {}, {"tip": 5e3, "terminal_tip": 5e3}),
-    "default (smooth presets)": ({}, {}, {}, {}),
+    "default": ({}, {}, {}, {}),
     "smooth, report's tilt weights": ({}, {}, {"upright": 1e3, "terminal_upright": 1e4}, {}),
     "smooth, no acceleration cost": ({}, {}, {"acceleration": 0.0}, {"acceleration": 0.0}),
 }
@@ -85,7 +86,7 @@ PATH_VARIANTS = {
     R + "velocity weights x10": _report({}, {}, {"arm_velocity": 1.0, "pendulum_velocity": 1.0,
                                                  "terminal_velocity": 10.0}),
     R + "no angle barrier": _report({}, {}, {"angle_barrier": 0.0}),
-    "default (smooth presets)": ({}, {}, {}, {}),
+    "default": ({}, {}, {}, {}),
     "smooth, no acceleration cost": ({}, {}, {"acceleration": 0.0}, {"acceleration": 0.0}),
     "smooth, report's tilt weights": ({}, {}, {"upright": 1e3, "terminal_upright": 1e4},
                                       {"upright": 1e3, "terminal_upright": 1e4}),
@@ -95,6 +96,12 @@ PATH_VARIANTS = {
     "smooth, no feedback": ({"feedback": False}, {}, {}, {}),
     "smooth, f 2": ({"factor": 2}, {}, {}, {}),
 }  # fmt: skip
+# The smooth presets forced where the look-ahead is below pacro.control.SMOOTH_MIN_LOOKAHEAD.
+FORCED = {"acceleration": 1e-3}
+SHORT_VARIANTS = {
+    "default (report weights below 40 ms)": ({}, {}, {}, {}),
+    "smooth presets forced": ({}, {}, FORCED, FORCED),
+}
 
 
 def _run(job: dict) -> dict:
@@ -154,6 +161,17 @@ def standard_specs() -> list[dict]:
             for h in REPORT_HORIZONS for d, dist, o in REPORT_SETPOINTS]  # fmt: skip
 
 
+def short_specs() -> list[dict]:
+    """Experiment 1's PMPC setpoints with a look-ahead below 40 ms (H 5 f 1, H 5 f 2, H 10 f 1)."""
+    from pacro.experiments import REPORT_SETPOINTS
+    from pacro.models import CONFIGURATIONS
+
+    return [{"task": "setpoint", "controller": "pmpc", "configuration": c, "horizon": h,
+             "factor": f, "direction": d, "distance": dist, "orientation": o}
+            for c in CONFIGURATIONS for h, f in ((5, 1), (5, 2), (10, 1))
+            for d, dist, o in REPORT_SETPOINTS]  # fmt: skip
+
+
 def path_specs() -> list[dict]:
     """The default circle and spiral of ``pacro run-circle`` / ``pacro run-spiral``."""
     return [{"task": "circle", "plane": "xz", "radius": 0.1, "revolutions": 4},
@@ -173,6 +191,15 @@ def _table(rows: list[dict], part: str) -> list[str]:
             per_h = g.groupby("horizon")["fell"].sum()
             lines.append(f"| {v} | {' / '.join(str(int(per_h.get(h, 0))) for h in (5, 10, 20))}"
                          f" | {g.solver_time_s.sum():.1f} |")
+        return lines
+    if part == "short":
+        lines += ["| variant | H | f | falls (of 72) | median error [m] | median max-joint "
+                  "mean abs delta tau [N m/step] |", "|---|---|---|---|---|---|"]  # fmt: skip
+        for (v, h, f), g in d.groupby(["variant", "horizon", "factor"], sort=False):
+            ok = g[~g.fell]
+            rate = ok.torque_rate_nm.map(max).median() if len(ok) else float("nan")
+            lines.append(f"| {v} | {h} | {f} | {int(g.fell.sum())} | "
+                         f"{ok.position_error_m.median():.2e} | {rate:.2f} |")
         return lines
     if part == "hard":
         lines += ["| controller | variant | runs | falls | deadline misses (runs) | mean "
@@ -194,7 +221,8 @@ def _table(rows: list[dict], part: str) -> list[str]:
 
 def write_page(data: dict) -> None:
     """``README.md`` from every part recorded so far."""
-    lines = ["<!-- produced by `python benchmarks/robust_ablations.py hard|standard|paths` -->",
+    lines = ["<!-- produced by `python benchmarks/robust_ablations.py PART`, PART in hard, "
+             "standard, short, paths -->",
              "# Ablations of the fast strategy", "",
              "Rows marked *report weights:* use the report's cost weights "
              "(`CostWeights.setpoint` / `tracking`), the fast strategy's default before its "
@@ -215,6 +243,13 @@ def write_page(data: dict) -> None:
                   "10 / 7 falls at H 5 / 10 / 20, `experiments/exp1_pmpc_baseline_default`); "
                   "each variant changes one thing.", "", *_table(data["standard"], "standard"),
                   ""]  # fmt: skip
+    if "short" in data:
+        lines += ["## Short look-aheads (PMPC, H 5 f 1, H 5 f 2, H 10 f 1)", "",
+                  "Experiment 1's PMPC setpoint runs whose look-ahead H x f x 2 ms is below "
+                  "40 ms, all four configurations: the smooth presets forced against the "
+                  "default, which uses the report's weights there "
+                  "(`pacro.control.SMOOTH_MIN_LOOKAHEAD`).", "",
+                  *_table(data["short"], "short"), ""]  # fmt: skip
     if "paths" in data:
         lines += ["## Torque smoothness on the default circle and spiral", "",
                   "Rotated configuration, PMPC, H 20, f 4, default preset.", "",
@@ -224,12 +259,12 @@ def write_page(data: dict) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("part", choices=("hard", "standard", "paths"))
+    parser.add_argument("part", choices=("hard", "standard", "short", "paths"))
     parser.add_argument("--variant", action="append", help="variant names (default: all)")
     parser.add_argument("--controller", default="mpc,pmpc")
     args = parser.parse_args(argv)
     variants = {"hard": HARD_VARIANTS, "standard": STANDARD_VARIANTS,
-                "paths": PATH_VARIANTS}[args.part]  # fmt: skip
+                "short": SHORT_VARIANTS, "paths": PATH_VARIANTS}[args.part]  # fmt: skip
     names = args.variant or list(variants)
     unknown = sorted(set(names) - set(variants))
     if unknown:
@@ -244,6 +279,8 @@ def main(argv: list[str] | None = None) -> int:
         specs = [s for c in controllers for s in hard_specs(c)]
     elif args.part == "standard":
         specs = standard_specs()
+    elif args.part == "short":
+        specs = short_specs()
     else:
         specs = path_specs()
     jobs = [{"spec": s, "name": n, "variant": variants[n]} for n in names for s in specs]

@@ -83,8 +83,23 @@ def test_strategies_pick_their_weights():
     assert prepare(path, explicit).controller.factory.settings.weights.acceleration == 0
 
 
+@pytest.mark.parametrize(
+    ("horizon", "factor", "strategy", "smooth"),
+    [(20, 4, "fast", True), (5, 4, "fast", True), (10, 2, "fast", True), (5, 2, "fast", False),
+     (5, 1, "fast", False), (20, 4, "baseline", False)],
+)  # fmt: skip
+def test_smooth_presets_need_a_long_enough_lookahead(horizon, factor, strategy, smooth):
+    mpc = MpcSettings(horizon=horizon, factor=factor, strategy=strategy)
+    assert mpc.smooth is smooth
+    p = prepare(CircleTask(omega=1), RunConfig(controller="mpc", duration=0.05, mpc=mpc))
+    weights = p.controller.factory.settings.weights
+    # Plain MPC on a path gets a stretched tail: the look-ahead decides, not H x f alone.
+    lookahead = p.config.mpc.lookahead
+    assert (weights == CostWeights.smooth_tracking()) is (strategy == "fast" and lookahead >= 0.04)
+
+
 def test_pmpc_acceleration_references_are_the_plans_node_accelerations():
-    config = RunConfig(duration=0.3, mpc=MpcSettings(horizon=6, factor=2))
+    config = RunConfig(duration=0.3, mpc=MpcSettings(horizon=10, factor=2))
     p = prepare(SetpointTask(), config)
     c = p.controller
     x = np.concatenate([p.q0, np.zeros(6)])

@@ -17,7 +17,9 @@ STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
 that stops at convergence (mostly one iteration, up to 10), feedback gains between solves, plans
-with a 10 % torque margin."""
+with a 10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
+:meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
+path is tracked."""
 
 
 MAX_FAST_ITERATIONS = 10
@@ -29,6 +31,13 @@ FAST_TORQUE_MARGIN = 0.1
 """Share of the torque limits the fast strategy's plans keep free (10 %): on the default
 circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the same error;
 20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
+
+
+SMOOTH_MIN_LOOKAHEAD = 0.04
+"""Shortest look-ahead [s] at which the fast strategy uses the smooth cost presets. A shorter
+horizon cannot see what an acceleration or a tilt buys: with the smooth presets experiment 1's
+PMPC falls in 50 of 72 runs at H 5, f 1 (10 ms; the report's weights: 0) and is 10x less
+accurate at 20 ms (benchmarks/results/ablations/README.md)."""
 
 
 @dataclass(frozen=True)
@@ -150,6 +159,14 @@ class MpcSettings:
         if self.strategy == "baseline":
             return 100
         return MAX_FAST_ITERATIONS
+
+    @property
+    def smooth(self) -> bool:
+        """Whether runs use the smooth cost presets: fast, look-ahead >= the minimum.
+
+        See :data:`SMOOTH_MIN_LOOKAHEAD`.
+        """
+        return self.strategy == "fast" and self.lookahead >= SMOOTH_MIN_LOOKAHEAD - 1e-9
 
     @property
     def use_feedback(self) -> bool:

@@ -40,11 +40,11 @@ class RunConfig:
         weights: Cost weights; ``None``: those of ``mpc.problem`` if it is given, else
             :meth:`CostWeights.setpoint` for plain MPC on a setpoint and
             :meth:`CostWeights.tracking` otherwise (:meth:`CostWeights.smooth_tracking`
-            with the fast strategy).
+            where :attr:`MpcSettings.smooth`).
         preplan_weights: Cost weights of the offline plan; ``None``:
             :meth:`CostWeights.setpoint` for setpoints (a gentle plan that the velocity
-            penalty smooths further), :meth:`CostWeights.tracking` for paths (with the
-            fast strategy their ``smooth_`` versions).
+            penalty smooths further), :meth:`CostWeights.tracking` for paths (their
+            ``smooth_`` versions where :attr:`MpcSettings.smooth`).
         duration: Simulated time [s] (a file task uses the file's duration).
         fall_angle_deg: Tilt that counts as a fall [deg].
         model: Model options (pendulum, torque limits, friction) of planner and plant alike.
@@ -125,7 +125,7 @@ class RunResult:
         }
 
 
-def _weights(task: Task, config: RunConfig) -> CostWeights:
+def _weights(task: Task, config: RunConfig, smooth: bool) -> CostWeights:
     if config.weights is not None:
         return config.weights
     if config.mpc.problem is not None:  # an explicit formulation brings its own weights
@@ -134,14 +134,12 @@ def _weights(task: Task, config: RunConfig) -> CostWeights:
         # An acceleration cost about zero slows plain MPC's approach to the setpoint: the
         # median final error of experiment 1's cells grows up to 10x (it keeps no falls).
         return CostWeights.setpoint()
-    smooth = config.mpc.strategy == "fast"
     return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
 
 
-def _preplan_weights(task: Task, config: RunConfig) -> CostWeights:
+def _preplan_weights(task: Task, config: RunConfig, smooth: bool) -> CostWeights:
     if config.preplan_weights is not None:
         return config.preplan_weights
-    smooth = config.mpc.strategy == "fast"
     if isinstance(task, SetpointTask):
         return CostWeights.smooth_setpoint() if smooth else CostWeights.setpoint()
     return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
@@ -241,7 +239,8 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
     mpc_settings = mpc_settings.for_run(config.controller, not isinstance(task, SetpointTask))
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
-    problem = replace(mpc_settings.problem_settings, weights=_weights(task, config))
+    smooth = mpc_settings.smooth
+    problem = replace(mpc_settings.problem_settings, weights=_weights(task, config, smooth))
     factory = ProblemFactory(pin_model, x0, np.array(params.torque_limits), problem)
     target = task.build(factory.tip_position(x0), config.duration, sim_dt)
     check_reach(pin_model, target.t, target.p)
@@ -251,7 +250,7 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
             pin_model,
             x0,
             np.array(params.torque_limits),
-            ProblemSettings(weights=_preplan_weights(task, config),
+            ProblemSettings(weights=_preplan_weights(task, config, smooth),
                             torque_margin=problem.torque_margin),
         )
         plan = preplan(plan_factory, target, _preplan_settings(task, config))

@@ -301,7 +301,9 @@ def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
               "- `baseline` is the report's solving (full actuation with zero hinge bounds, "
               "up to 100 BoxFDDP iterations per solve); `fast` is pacro's real-time strategy "
               "(warm-started solves that stop at convergence, up to 10 iterations, feedback gains "
-              "between solves, plans with a 10 % torque margin).",
+              "between solves, plans with a 10 % torque margin, and on paths and in PMPC the "
+              "smooth weights: a joint-acceleration cost about the plan's accelerations and "
+              "lighter tilt weights).",
               "- Falls are counted at 45 deg tilt; the report judged a mean angle above 10 deg "
               "a crash and gave no fall counts.", ""]  # fmt: skip
     for i, c in enumerate(claims, 1):
