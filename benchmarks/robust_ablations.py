@@ -70,6 +70,7 @@ STANDARD_VARIANTS = {
     "default": ({}, {}, {}, {}),
     "smooth, report's tilt weights": ({}, {}, {"upright": 1e3, "terminal_upright": 1e4}, {}),
     "smooth, no acceleration cost": ({}, {}, {"acceleration": 0.0}, {"acceleration": 0.0}),
+    "smooth, acceleration 1e-3": ({}, {}, {"acceleration": 1e-3}, {"acceleration": 1e-3}),
 }
 PATH_VARIANTS = {
     R + "default": _report({}, {}),
@@ -92,12 +93,12 @@ PATH_VARIANTS = {
                                       {"upright": 1e3, "terminal_upright": 1e4}),
     "smooth, terminal tilt 1e4": ({}, {}, {"terminal_upright": 1e4}, {"terminal_upright": 1e4}),
     "smooth, acceleration 1e-2": ({}, {}, {"acceleration": 1e-2}, {"acceleration": 1e-2}),
-    "smooth, acceleration 1e-4": ({}, {}, {"acceleration": 1e-4}, {"acceleration": 1e-4}),
+    "smooth, acceleration 1e-3": ({}, {}, {"acceleration": 1e-3}, {"acceleration": 1e-3}),
     "smooth, no feedback": ({"feedback": False}, {}, {}, {}),
     "smooth, f 2": ({"factor": 2}, {}, {}, {}),
 }  # fmt: skip
 # The smooth presets forced where the look-ahead is below pacro.control.SMOOTH_MIN_LOOKAHEAD.
-FORCED = {"acceleration": 1e-3}
+FORCED = {"acceleration": 1e-4}
 SHORT_VARIANTS = {
     "default (report weights below 40 ms)": ({}, {}, {}, {}),
     "smooth presets forced": ({}, {}, FORCED, FORCED),
@@ -227,7 +228,7 @@ def write_page(data: dict) -> None:
              "Rows marked *report weights:* use the report's cost weights "
              "(`CostWeights.setpoint` / `tracking`), the fast strategy's default before its "
              "smooth presets (`CostWeights.smooth_setpoint` / `smooth_tracking`: a joint-"
-             "acceleration cost of 1e-3 about the plan's accelerations, tilt weights 100 / "
+             "acceleration cost of 1e-4 about the plan's accelerations, tilt weights 100 / "
              "100 instead of 1e3 / 1e4 on paths and PMPC's online problem); the other rows "
              "start from the smooth presets.", ""]  # fmt: skip
     if "hard" in data:

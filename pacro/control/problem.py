@@ -19,7 +19,7 @@ N_ARM = 4
 JOINT_BARRIERS = ("log", "quadratic", "none")
 
 
-SMOOTH_ACCELERATION = 1e-3  # [s^4/rad^2]
+SMOOTH_ACCELERATION = 1e-4  # [s^4/rad^2]
 SMOOTH_UPRIGHT = 100.0  # [1/rad^2]
 SMOOTH_TERMINAL_UPRIGHT = 100.0  # [1/rad^2]
 
