@@ -9,8 +9,8 @@ name) and rebuilds ``benchmarks/results/ablations/README.md``:
 - ``standard``: the 54 PMPC setpoint runs of experiment 1 in the standard configuration at
   f = 4, where the fast strategy falls more often than the baseline, under variants that each
   undo one difference to the baseline.
-- ``short``: experiment 1's PMPC setpoints with a look-ahead below 40 ms, the smooth presets
-  forced against the default (which keeps the report's weights there).
+- ``short``: experiment 1's PMPC setpoints at H 5, f 1 (10 ms look-ahead) with the smooth
+  presets forced (the default keeps the report's weights there).
 - ``paths``: the default circle and spiral (rotated, PMPC, H 20, f 4) under each variant of the
   torque margin, the move-suppression (torque-rate) cost, feedback, factor and weights.
 
@@ -99,10 +99,7 @@ PATH_VARIANTS = {
 }  # fmt: skip
 # The smooth presets forced where the look-ahead is below pacro.control.SMOOTH_MIN_LOOKAHEAD.
 FORCED = {"acceleration": 1e-4}
-SHORT_VARIANTS = {
-    "default (report weights below 40 ms)": ({}, {}, {}, {}),
-    "smooth presets forced": ({}, {}, FORCED, FORCED),
-}
+SHORT_VARIANTS = {"smooth presets forced": ({}, {}, FORCED, FORCED)}
 
 
 def _run(job: dict) -> dict:
@@ -163,13 +160,13 @@ def standard_specs() -> list[dict]:
 
 
 def short_specs() -> list[dict]:
-    """Experiment 1's PMPC setpoints with a look-ahead below 40 ms (H 5 f 1, H 5 f 2, H 10 f 1)."""
+    """Experiment 1's PMPC setpoints at the shortest look-ahead, 10 ms (H 5, f 1)."""
     from pacro.experiments import REPORT_SETPOINTS
     from pacro.models import CONFIGURATIONS
 
     return [{"task": "setpoint", "controller": "pmpc", "configuration": c, "horizon": h,
              "factor": f, "direction": d, "distance": dist, "orientation": o}
-            for c in CONFIGURATIONS for h, f in ((5, 1), (5, 2), (10, 1))
+            for c in CONFIGURATIONS for h, f in ((5, 1),)
             for d, dist, o in REPORT_SETPOINTS]  # fmt: skip
 
 
@@ -245,11 +242,11 @@ def write_page(data: dict) -> None:
                   "each variant changes one thing.", "", *_table(data["standard"], "standard"),
                   ""]  # fmt: skip
     if "short" in data:
-        lines += ["## Short look-aheads (PMPC, H 5 f 1, H 5 f 2, H 10 f 1)", "",
-                  "Experiment 1's PMPC setpoint runs whose look-ahead H x f x 2 ms is below "
-                  "40 ms, all four configurations: the smooth presets forced against the "
-                  "default, which uses the report's weights there "
-                  "(`pacro.control.SMOOTH_MIN_LOOKAHEAD`).", "",
+        lines += ["## The shortest look-ahead (PMPC, H 5 f 1: 10 ms)", "",
+                  "Experiment 1's 72 PMPC setpoint runs at H 5, f 1 with the smooth presets "
+                  "forced. The default uses the report's weights below 40 ms "
+                  "(`pacro.control.SMOOTH_MIN_LOOKAHEAD`); its runs are in "
+                  "`experiments/exp1_pmpc_fast_default` (0 falls in this cell).", "",
                   *_table(data["short"], "short"), ""]  # fmt: skip
     if "paths" in data:
         lines += ["## Torque smoothness on the default circle and spiral", "",

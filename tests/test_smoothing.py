@@ -119,13 +119,13 @@ def test_pmpc_acceleration_references_are_the_plans_node_accelerations():
 
 
 def test_smooth_weights_stop_the_chatter_on_a_circle():
-    """One revolution at the default circle's speed: the report's tracking weights make the
-    torques jump at the solves (J2: 9 N m per step); with the smooth preset no joint's mean
-    step reaches 1 N m (0.76 on J2 here, most of it in the abrupt start)."""
-    task = CircleTask(omega=1)
-    smooth = run(task, RunConfig(duration=1.5))
+    """The default circle: the report's tracking weights make the torques jump at the solves
+    (J2: 7.7 N m per step on average); with the smooth preset no joint's mean step reaches
+    1 N m (0.47 on J2; the issue's 0.5 target is the benchmark's, not this test's)."""
+    task = CircleTask()
+    smooth = run(task, RunConfig())
     report = CostWeights.tracking()
-    rough = run(task, RunConfig(duration=1.5, weights=report, preplan_weights=report))
+    rough = run(task, RunConfig(weights=report, preplan_weights=report))
     assert not smooth.fell and not rough.fell
     assert max(smooth.metrics.torque_rate_nm) < 1.0
     assert max(rough.metrics.torque_rate_nm) > 5 * max(smooth.metrics.torque_rate_nm)
