@@ -97,7 +97,8 @@ PATH_VARIANTS = {
     "smooth, no feedback": ({"feedback": False}, {}, {}, {}),
     "smooth, f 2": ({"factor": 2}, {}, {}, {}),
 }  # fmt: skip
-# The smooth presets forced where the look-ahead is below pacro.control.SMOOTH_MIN_LOOKAHEAD.
+# The smooth presets given explicitly (at commit 7559148 the default kept the report's weights
+# below a 40 ms look-ahead; the same settings are the default now).
 FORCED = {"acceleration": 1e-4}
 SHORT_VARIANTS = {"smooth presets forced": ({}, {}, FORCED, FORCED)}
 
@@ -244,9 +245,11 @@ def write_page(data: dict) -> None:
     if "short" in data:
         lines += ["## The shortest look-ahead (PMPC, H 5 f 1: 10 ms)", "",
                   "Experiment 1's 72 PMPC setpoint runs at H 5, f 1 with the smooth presets "
-                  "forced. The default uses the report's weights below 40 ms "
-                  "(`pacro.control.SMOOTH_MIN_LOOKAHEAD`); its runs are in "
-                  "`experiments/exp1_pmpc_fast_default` (0 falls in this cell).", "",
+                  "given explicitly. Until commit `7559148` the default kept the report's weights "
+                  "below a 40 ms look-ahead (they fell in 50 of these 72 runs at an acceleration "
+                  "weight of 1e-3); in that commit's `experiments/exp1_pmpc_fast_default` this "
+                  "cell has 0 falls, median error 1.79e-3 m, median max-joint rate 1.20 N m/step, "
+                  "so the threshold was dropped.", "",
                   *_table(data["short"], "short"), ""]  # fmt: skip
     if "paths" in data:
         lines += ["## Torque smoothness on the default circle and spiral", "",

@@ -84,18 +84,15 @@ def test_strategies_pick_their_weights():
 
 
 @pytest.mark.parametrize(
-    ("horizon", "factor", "strategy", "smooth"),
-    [(20, 4, "fast", True), (5, 4, "fast", True), (10, 2, "fast", True), (5, 2, "fast", False),
-     (5, 1, "fast", False), (20, 4, "baseline", False)],
+    ("horizon", "factor", "strategy"),
+    [(20, 4, "fast"), (5, 1, "fast"), (20, 4, "baseline"), (5, 1, "baseline")],
 )  # fmt: skip
-def test_smooth_presets_need_a_long_enough_lookahead(horizon, factor, strategy, smooth):
+def test_smooth_presets_follow_the_strategy_at_any_horizon(horizon, factor, strategy):
     mpc = MpcSettings(horizon=horizon, factor=factor, strategy=strategy)
-    assert mpc.smooth is smooth
+    assert mpc.smooth is (strategy == "fast")
     p = prepare(CircleTask(omega=1), RunConfig(controller="mpc", duration=0.05, mpc=mpc))
-    weights = p.controller.factory.settings.weights
-    # Plain MPC on a path gets a stretched tail: the look-ahead decides, not H x f alone.
-    lookahead = p.config.mpc.lookahead
-    assert (weights == CostWeights.smooth_tracking()) is (strategy == "fast" and lookahead >= 0.04)
+    expected = CostWeights.smooth_tracking() if strategy == "fast" else CostWeights.tracking()
+    assert p.controller.factory.settings.weights == expected
 
 
 def test_pmpc_acceleration_references_are_the_plans_node_accelerations():

@@ -33,13 +33,6 @@ circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the
 20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
 
 
-SMOOTH_MIN_LOOKAHEAD = 0.04
-"""Shortest look-ahead [s] at which the fast strategy uses the smooth cost presets. A shorter
-horizon cannot see what an acceleration or a tilt buys: with the smooth presets experiment 1's
-PMPC falls in 50 of 72 runs at H 5, f 1 (10 ms; the report's weights: 0) and is 10x less
-accurate at 20 ms (benchmarks/results/ablations/README.md)."""
-
-
 @dataclass(frozen=True)
 class MpcSettings:
     """Receding-horizon settings.
@@ -162,11 +155,8 @@ class MpcSettings:
 
     @property
     def smooth(self) -> bool:
-        """Whether runs use the smooth cost presets: fast, look-ahead >= the minimum.
-
-        See :data:`SMOOTH_MIN_LOOKAHEAD`.
-        """
-        return self.strategy == "fast" and self.lookahead >= SMOOTH_MIN_LOOKAHEAD - 1e-9
+        """Whether runs use the smooth cost presets (the fast strategy does)."""
+        return self.strategy == "fast"
 
     @property
     def use_feedback(self) -> bool:
