@@ -246,8 +246,9 @@ def write_page(data: dict) -> None:
         lines += ["## The shortest look-ahead (PMPC, H 5 f 1: 10 ms)", "",
                   "Experiment 1's 72 PMPC setpoint runs at H 5, f 1 with the smooth presets "
                   "given explicitly. Until commit `7559148` the default kept the report's weights "
-                  "below a 40 ms look-ahead (they fell in 50 of these 72 runs at an acceleration "
-                  "weight of 1e-3); in that commit's `experiments/exp1_pmpc_fast_default` this "
+                  "below a 40 ms look-ahead (at an acceleration weight of 1e-3 the presets fell "
+                  "in 50 of these 72 runs, in a grid run that was not kept); in that commit's "
+                  "`experiments/exp1_pmpc_fast_default` this "
                   "cell has 0 falls, median error 1.79e-3 m, median max-joint rate 1.20 N m/step, "
                   "so the threshold was dropped.", "",
                   *_table(data["short"], "short"), ""]  # fmt: skip

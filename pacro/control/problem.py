@@ -111,8 +111,8 @@ class CostWeights:
         end of the horizon above all, makes the optimum buy uprightness with fast arm
         motion, torques that switch between the limits in bursts (the clipped angle
         barrier still bounds PMPC's tilt by the plan's). Measured on the default circle
-        and spiral and experiment 1's standard PMPC runs in
-        ``benchmarks/results/ablations/README.md``.
+        and spiral in ``benchmarks/results/ablations/README.md`` and on experiment 1's PMPC
+        grid in ``benchmarks/results/experiments/exp1_pmpc_fast_default/comparison.md``.
         """
         return replace(
             cls.tracking(),
