@@ -4,26 +4,11 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from wam_factory import LIMITS
+from wam_factory import rotated_factory as _factory  # noqa: I001  (tests/ is on sys.path)
 
-from pacro.control import (
-    MpcSettings,
-    ProblemFactory,
-    ProblemSettings,
-    RunConfig,
-    SetpointTask,
-    prepare,
-    run,
-)
+from pacro.control import MpcSettings, ProblemSettings, RunConfig, SetpointTask, prepare, run
 from pacro.exceptions import ParameterError
-from pacro.models import get_configuration, load_pinocchio, preset_params
-
-LIMITS = np.array([150.0, 125.0, 40.0, 60.0])
-
-
-def _factory(**settings) -> ProblemFactory:
-    model = load_pinocchio(preset_params("default", "rotated"))
-    x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
-    return ProblemFactory(model, x0, LIMITS, ProblemSettings(**settings))
 
 
 @pytest.mark.parametrize(

@@ -5,28 +5,22 @@ from dataclasses import replace
 import crocoddyl
 import numpy as np
 import pytest
+from wam_factory import rotated_factory  # noqa: I001  (tests/ is on sys.path)
 
 from pacro.control import (
     CircleTask,
     CostWeights,
     MpcSettings,
-    ProblemFactory,
-    ProblemSettings,
     RunConfig,
     SetpointTask,
     prepare,
     run,
 )
 from pacro.exceptions import ParameterError
-from pacro.models import get_configuration, load_pinocchio, preset_params
-
-LIMITS = np.array([150.0, 125.0, 40.0, 60.0])
 
 
-def _factory(weights: CostWeights) -> ProblemFactory:
-    model = load_pinocchio(preset_params("default", "rotated"))
-    x0 = np.concatenate([get_configuration("rotated").q, np.zeros(6)])
-    return ProblemFactory(model, x0, LIMITS, ProblemSettings(weights=weights))
+def _factory(weights: CostWeights):
+    return rotated_factory(weights=weights)
 
 
 @pytest.mark.parametrize("value", [-1e-3, float("nan"), float("inf")])

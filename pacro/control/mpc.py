@@ -240,7 +240,8 @@ class MpcController:
         self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
         # Acceleration references: the plan's mean acceleration over each node (else zero).
         nv = factory.model.nv
-        self._v_plan = None if self._state_plan is None else self._state_plan[:, -nv:].copy()
+        has_plan = self._state_plan is not None and bool(self.handles.acceleration)
+        self._v_plan = self._state_plan[:, -nv:] if has_plan else None  # a view, not a copy
         self._node_dts = np.asarray(dts)
         self._a_ref = np.zeros(nv)
         f = settings.factor
