@@ -28,6 +28,7 @@ from pacro.control import (
     tracking_errors,
 )
 from pacro.control.metrics import solve_metrics
+from pacro.control.mpc import MAX_FAST_ITERATIONS
 from pacro.exceptions import BarrierDomainError, ParameterError, TrajectoryFileError
 from pacro.models import load_pinocchio, preset_params
 
@@ -471,7 +472,11 @@ def test_mpc_settings_validation():
     assert MpcSettings(strategy="baseline").problem_settings.actuation == "full"
     assert MpcSettings().node_factors == [4] * 20
     assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
-    assert MpcSettings().iterations == MpcSettings(horizon=5, factor=1).iterations == 10
+    unbudgeted = MpcSettings(horizon=5, factor=1, deadline_budget=False)
+    assert unbudgeted.iterations == MAX_FAST_ITERATIONS
+    # The deadline budget: fewer iterations where the control period is shorter.
+    assert 1 <= MpcSettings(horizon=20, factor=1).iterations < MpcSettings().iterations
+    assert MpcSettings(max_iterations=50).iterations == 50  # an explicit cap wins
     assert MpcSettings().problem_settings.actuation == "penalized"
     assert MpcSettings().problem_settings.torque_margin == pytest.approx(0.1)
     assert MpcSettings(strategy="baseline").problem_settings.torque_margin == 0.0

@@ -94,9 +94,11 @@ def test_budget_stops_at_convergence_and_guard_cuts_to_the_deadline():
     for k in range(20):
         c.step(x, k * 0.002)
     its = c.stats.iterations
-    assert max(its) <= 10 and min(its) >= 1 and c.stats.cuts == 0
-    # A guard with an impossible share cuts every solve that needs a second iteration.
-    guarded = replace(base, mpc=replace(base.mpc, deadline_guard=True, deadline_share=1e-6))
+    assert max(its) <= c.settings.iterations and min(its) >= 1 and c.stats.cuts == 0
+    # A guard with an impossible share cuts every solve that needs a second iteration (the
+    # deadline budget off: it would allow only one iteration to begin with).
+    guarded = replace(base, mpc=replace(base.mpc, deadline_guard=True, deadline_share=1e-6,
+                                        deadline_budget=False))
     g = prepare(task, guarded).controller
     g.reset(x)
     for k in range(20):

@@ -3,6 +3,7 @@
 from .actuation import ACTUATIONS, ActuationModelSelection
 from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
 from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
+from .budget import SolveCost
 from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
 from .output import save_run
 from .plant import PUSH_BODIES, Disturbances, PlantSettings, Push, SensingSettings
@@ -50,6 +51,7 @@ __all__ = [
     "RunResult",
     "SetpointTask",
     "SimulationRecord",
+    "SolveCost",
     "SolveStats",
     "SpiralTask",
     "Task",

@@ -10,6 +10,7 @@ import crocoddyl
 import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError
+from .budget import SolveCost
 from .problem import N_ARM, ProblemFactory, ProblemSettings
 from .trajectories import Trajectory
 
@@ -22,7 +23,7 @@ with a 10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth 
 path is tracked."""
 
 
-MAX_FAST_ITERATIONS = 10
+MAX_FAST_ITERATIONS = 20
 """Iteration cap of the fast strategy: on experiment 1's grid, solves that need more are
 stalled in their line search, and more iterations only cost time."""
 
@@ -42,11 +43,16 @@ class MpcSettings:
         factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
         strategy: ``"fast"`` or ``"baseline"`` (see :data:`STRATEGIES`).
         max_iterations: BoxFDDP iterations per solve (``None``: 100 for baseline, up to
-            :data:`MAX_FAST_ITERATIONS` for fast: a warm-started solve stops as soon as it
-            converges, mostly after one iteration, and spends more where the task changes).
-        deadline_share: Fast: the iterations of a solve stop once the next one would end
-            after this share of the control period (f x sim_dt); the rest absorbs timing
-            jitter [-].
+            :data:`MAX_FAST_ITERATIONS` for fast, fewer where the deadline budget says they
+            would not fit: a warm-started solve stops as soon as it converges, mostly after
+            one iteration, and spends more where the task changes).
+        deadline_share: Fast: share of the control period (f x sim_dt) a solve may spend
+            iterating; the rest absorbs timing jitter [-].
+        deadline_budget: Fast: cap the iterations at what ``solve_cost`` predicts fits in
+            ``deadline_share`` of the control period (on by default; deterministic: the same
+            cap for every solve of a run, whatever the machine's load).
+        solve_cost: Worst-case solve times the budget is computed from (see
+            :class:`~pacro.control.budget.SolveCost`; fitted on the benchmark machine).
         deadline_guard: Fast: enforce ``deadline_share`` with the clock (off by default).
             A solve then depends on the machine's speed wherever the guard cuts it (counted
             in :attr:`SolveStats.cuts`); off, every run is bit-reproducible. On the 145
@@ -77,7 +83,9 @@ class MpcSettings:
     strategy: str = "fast"
     max_iterations: int | None = None
     warmup_iterations: int = 100
-    deadline_share: float = 0.6  # [-]
+    deadline_share: float = 0.75  # [-]
+    deadline_budget: bool = True
+    solve_cost: SolveCost = field(default_factory=SolveCost)
     deadline_guard: bool = False
     feedback: bool | None = None
     sim_dt: float = 0.002  # [s]
@@ -108,6 +116,8 @@ class MpcSettings:
             isinstance(self.tail_factor, int) and self.tail_factor >= 1
         ):
             raise ParameterError("tail_factor", self.tail_factor, "an integer >= 1")
+        if not isinstance(self.solve_cost, SolveCost):
+            raise ParameterError("solve_cost", self.solve_cost, "a SolveCost")
         if not (math.isfinite(self.deadline_share) and 0 < self.deadline_share <= 1):
             raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
         for name in ("sim_dt", "angle_beta"):
@@ -151,7 +161,10 @@ class MpcSettings:
             return self.max_iterations
         if self.strategy == "baseline":
             return 100
-        return MAX_FAST_ITERATIONS
+        if not self.deadline_budget:
+            return MAX_FAST_ITERATIONS
+        seconds = self.deadline_share * self.node_dt
+        return self.solve_cost.budget(self.horizon, seconds, MAX_FAST_ITERATIONS)
 
     @property
     def smooth(self) -> bool:

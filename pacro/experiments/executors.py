@@ -79,7 +79,9 @@ class LocalExecutor:
 
     Args:
         workers: Runs at a time (default: the number of cores available).
-        pin: Pin each run to one core, so solver timings are single-core figures.
+        pin: Pin each run to one core, so solver timings are single-core figures (the
+            last cores first: ``workers=1`` on a 2-core machine times every run on a core
+            nothing else is pinned to).
     """
 
     def __init__(self, workers: int | None = None, pin: bool = True) -> None:
@@ -101,7 +103,9 @@ class LocalExecutor:
             while queue or running:
                 while queue and free:
                     slot, spec = free.pop(0), queue.popleft()
-                    core = self._cores[slot % len(self._cores)] if self.pin else None
+                    # Last cores first: with fewer workers than cores, core 0 keeps the OS,
+                    # this process and the shell, whose wake-ups would delay a pinned solve.
+                    core = self._cores[-1 - slot % len(self._cores)] if self.pin else None
                     reader, writer = ctx.Pipe(duplex=False)
                     proc = ctx.Process(target=_child, args=(fn, spec, writer, core),
                                        name=f"pacro-run-{spec.key}", daemon=True)  # fmt: skip
