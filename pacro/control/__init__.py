@@ -2,8 +2,8 @@
 
 from .actuation import ACTUATIONS, ActuationModelSelection
 from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
-from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
 from .budget import SolveCost
+from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
 from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
 from .output import save_run
 from .plant import PUSH_BODIES, Disturbances, PlantSettings, Push, SensingSettings

@@ -39,7 +39,7 @@ class SolveCost:
                 raise ParameterError(name, value, "a finite number >= 0 [s]")
         if self.iteration_s + self.iteration_per_node_s <= 0:
             raise ParameterError("iteration_s", self.iteration_s,
-                                 "> 0 with iteration_per_node_s (an iteration takes time)")  # fmt: skip
+                                 "> 0 together with iteration_per_node_s")  # fmt: skip
 
     def time(self, horizon: int, iterations: int) -> float:
         """Predicted worst-case time of a solve of ``iterations`` on ``horizon`` nodes [s]."""
