@@ -272,9 +272,13 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      show_default=True, help="fast: pacro's; baseline: the report's solving."),
         click.option("--max-iterations", type=click.IntRange(min=1), default=None,
                      help="Solver iterations per control step (default: the strategy's)."),
+        click.option("--deadline-budget/--no-deadline-budget", default=True,
+                     show_default=True,
+                     help="fast: cap each solve's iterations at what the solve-time model "
+                          "predicts fits in 75 %% of the control period (deterministic)."),
         click.option("--deadline-guard", is_flag=True,
-                     help="fast: stop a solve's iterations at 60 %% of the control period "
-                          "(by the clock: runs then depend on the machine's speed)."),
+                     help="fast: stop a solve's iterations at 75 %% of the control period "
+                          "by the clock (runs then depend on the machine's speed)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time [s]."),
         click.option("--fall-angle", type=click.FloatRange(0, 180, min_open=True), default=45.0,
@@ -298,6 +302,7 @@ def _execute(
     factor: int,
     strategy: str,
     max_iterations: int | None,
+    deadline_budget: bool,
     deadline_guard: bool,
     duration: float,
     fall_angle: float,
@@ -318,7 +323,8 @@ def _execute(
         preset=preset,
         controller=controller,
         mpc=MpcSettings(horizon=horizon, factor=factor, strategy=strategy,
-                        max_iterations=max_iterations, deadline_guard=deadline_guard),
+                        max_iterations=max_iterations, deadline_budget=deadline_budget,
+                        deadline_guard=deadline_guard),
         duration=duration,
         fall_angle_deg=fall_angle,
         **run_extras(extra),
@@ -337,7 +343,8 @@ def _execute(
         ("solver time (online)", f"{m.solver_time_s:.3f} s over {m.solves} solves"),
         ("per solve median / p95 / max", f"{m.solve_time_median_s * 1e3:.2f} / "
          f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),
-        ("iterations per solve", f"{m.iterations_mean:.2f}"),
+        ("iterations per solve", f"{m.iterations_mean:.2f} (at most "
+                                 f"{result.config.mpc.iterations})"),
         ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"
                             + (f", {m.deadline_cuts} solves cut by the guard"
                                if deadline_guard else "")),

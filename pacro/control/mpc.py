@@ -17,15 +17,17 @@ from .trajectories import Trajectory
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
-that stops at convergence (mostly one iteration, up to 10), feedback gains between solves, plans
+(previous solution and regularisation) that stops at convergence (mostly one iteration) or at
+the deadline budget, feedback gains between solves, plans
 with a 10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
 :meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
 path is tracked."""
 
 
 MAX_FAST_ITERATIONS = 20
-"""Iteration cap of the fast strategy: on experiment 1's grid, solves that need more are
-stalled in their line search, and more iterations only cost time."""
+"""Iteration cap of the fast strategy where the deadline budget allows it (H 5 at f = 4): in
+the standard configuration's far setpoints at H 5 f 4 the solves stall at 10 iterations and
+the pendulum falls; with up to 20 they balance."""
 
 
 FAST_TORQUE_MARGIN = 0.1
@@ -59,6 +61,11 @@ class MpcSettings:
             experiment-1 MPC runs where one iteration per solve fell and the baseline
             balanced, the guarded budget falls in 69, the unguarded one in 4
             (benchmarks/results/ablations/README.md).
+        warm_regularization: Start each solve at the regularisation the previous one ended
+            with instead of Crocoddyl's minimum (``None``: on for fast, off for baseline).
+            Where the task changes fast, a solve that starts at the minimum first rejects
+            every step length of several line searches (each a full set of rollouts) while
+            its regularisation grows tenfold per iteration.
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -87,6 +94,7 @@ class MpcSettings:
     deadline_budget: bool = True
     solve_cost: SolveCost = field(default_factory=SolveCost)
     deadline_guard: bool = False
+    warm_regularization: bool | None = None
     feedback: bool | None = None
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
@@ -169,6 +177,13 @@ class MpcSettings:
     @property
     def smooth(self) -> bool:
         """Whether runs use the smooth cost presets (the fast strategy does)."""
+        return self.strategy == "fast"
+
+    @property
+    def use_warm_regularization(self) -> bool:
+        """Whether a solve starts at the regularisation the previous one ended with."""
+        if self.warm_regularization is not None:
+            return self.warm_regularization
         return self.strategy == "fast"
 
     @property
@@ -280,6 +295,9 @@ class MpcController:
         self._guard = settings.strategy == "fast" and settings.deadline_guard
         self._budget_s = settings.deadline_share * settings.node_dt
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
+        self._warm_reg = settings.use_warm_regularization
+        self._reg_min = float(self.solver.reg_min)
+        self._reg = self._reg_min
 
     # -- internals --------------------------------------------------------------------------
     def _set_references(self, sim_step: int) -> None:
@@ -316,7 +334,7 @@ class MpcController:
         """
         solver = self.solver
         start = time.perf_counter()
-        solver.solve(xs, us, 1, False)
+        solver.solve(xs, us, 1, False, self._reg if self._warm_reg else float("nan"))
         n, now = 1, time.perf_counter()
         while n < iterations and solver.stop >= solver.th_stop:
             if now + (now - start) / n > deadline:
@@ -339,10 +357,14 @@ class MpcController:
             xs = [x] * (self.settings.horizon + 1)
             us = [self.factory.u_ref] * self.settings.horizon
         if deadline is None:
-            self.solver.solve(xs, us, iterations, False)
+            if self._warm_reg and warm:
+                self.solver.solve(xs, us, iterations, False, self._reg)
+            else:
+                self.solver.solve(xs, us, iterations, False)
             done = int(self.solver.iter)
         else:
             done = self._iterate(xs, us, iterations, deadline)
+        self._reg = max(float(self.solver.preg), self._reg_min)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
         self._u0[:] = self._us[0]
