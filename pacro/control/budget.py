@@ -15,7 +15,11 @@ class SolveCost:
     ``time(H, n) = fixed + H * first_per_node + (n - 1) * (iteration + H * iteration_per_node)``.
     The defaults are upper envelopes (99th percentile per horizon and iteration count, pinned
     to an idle core) fitted by ``python benchmarks/solve_cost.py`` on the machine that ran the
-    committed grids (``benchmarks/results/solve_cost.md``); refit them for another machine.
+    committed grids, at commit ``7e5f0ef`` (cold regularisation, at most 10 iterations per
+    solve). With them neither experiment-1 grid has a solve slower than its control period.
+    A refit now (``benchmarks/results/solve_cost.md``) also sees stalled 20-iteration solves
+    and is more cautious at f = 1 (4 and 2 iterations at H 5 and 10 instead of 6 and 3).
+    Refit them for another machine.
     Later iterations cost less than the first's references, warm start and rollout, but more
     where the line search fails (one rollout per step length tried).
 
