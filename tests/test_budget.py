@@ -4,7 +4,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, prepare, run
+from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, run
 from pacro.control.mpc import MAX_FAST_ITERATIONS
 from pacro.exceptions import ParameterError
 
@@ -87,15 +87,3 @@ def test_warm_regularization_makes_the_budget_balance_a_setpoint_step():
     assert not warm.fell and cold.fell
     assert not MpcSettings(strategy="baseline").use_warm_regularization
 
-
-def test_plain_mpc_on_setpoints_gets_the_tighter_stopping_threshold():
-    from pacro.control.mpc import MPC_SETPOINT_STOP
-
-    fast = MpcSettings()
-    assert fast.for_run("mpc", moving_path=False).stop_threshold == MPC_SETPOINT_STOP
-    assert fast.for_run("pmpc", moving_path=False).stop_threshold is None  # 1e-3
-    assert fast.for_run("mpc", moving_path=True).stop_threshold is None
-    assert MpcSettings(stop_threshold=5e-3).for_run("mpc", False).stop_threshold == 5e-3
-    assert MpcSettings(strategy="baseline").for_run("mpc", False).stop_threshold is None
-    p = prepare(SetpointTask(), RunConfig(controller="mpc", duration=0.1))
-    assert p.controller.solver.th_stop == MPC_SETPOINT_STOP

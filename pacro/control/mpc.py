@@ -30,12 +30,6 @@ the standard configuration's far setpoints at H 5 f 4 the solves stall at 10 ite
 the pendulum falls; with up to 20 they balance."""
 
 
-MPC_SETPOINT_STOP = 1e-4
-"""Stopping threshold of the fast strategy's plain MPC on setpoints (1e-3 elsewhere). Without a
-plan to start from, the 15 cm x setpoints at H 5 (human-like at f = 1, standard at f = 4) fell
-at 1e-3, the baseline balancing them; at 1e-4 the solves after the step converge further."""
-
-
 FAST_TORQUE_MARGIN = 0.1
 """Share of the torque limits the fast strategy's plans keep free (10 %): on the default
 circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the same error;
@@ -142,17 +136,13 @@ class MpcSettings:
     def for_run(self, controller: str, moving_path: bool) -> MpcSettings:
         """The settings the strategy uses for a controller on a task.
 
-        Plain MPC has no plan: with the fast strategy, on a moving path (and no tail given)
-        it gets a stretched horizon (the last half of the nodes twice as long) to look
-        further ahead, and on a setpoint (and no threshold given) the tighter stopping
-        threshold :data:`MPC_SETPOINT_STOP` to converge the solves after the step.
+        Plain MPC on a moving path has no plan to look beyond its horizon: with the fast
+        strategy (and no tail given) it gets a stretched horizon (the last half of the nodes
+        twice as long).
         """
-        if controller != "mpc" or self.strategy != "fast":
-            return self
-        if moving_path and self.tail_nodes is None:
+        if (controller == "mpc" and moving_path and self.strategy == "fast"
+                and self.tail_nodes is None):  # fmt: skip
             return replace(self, tail_nodes=self.horizon // 2)
-        if not moving_path and self.stop_threshold is None:
-            return replace(self, stop_threshold=MPC_SETPOINT_STOP)
         return self
 
     @property
