@@ -45,10 +45,15 @@ class SolveCost:
             raise ParameterError("iteration_s", self.iteration_s,
                                  "> 0 together with iteration_per_node_s")  # fmt: skip
 
+    def _first(self, horizon: int) -> float:
+        return self.fixed_s + horizon * self.first_per_node_s
+
+    def _further(self, horizon: int) -> float:
+        return self.iteration_s + horizon * self.iteration_per_node_s
+
     def time(self, horizon: int, iterations: int) -> float:
         """Predicted worst-case time of a solve of ``iterations`` on ``horizon`` nodes [s]."""
-        first = self.fixed_s + horizon * self.first_per_node_s
-        return first + (iterations - 1) * (self.iteration_s + horizon * self.iteration_per_node_s)
+        return self._first(horizon) + (iterations - 1) * self._further(horizon)
 
     def budget(self, horizon: int, seconds: float, cap: int) -> int:
         """Iterations (1 to ``cap``) whose predicted time fits in ``seconds``.
@@ -56,7 +61,6 @@ class SolveCost:
         At least one: a solve that cannot fit one iteration still runs one (a late torque
         beats none).
         """
-        first = self.fixed_s + horizon * self.first_per_node_s
-        per = self.iteration_s + horizon * self.iteration_per_node_s
-        more = math.floor((seconds - first) / per) if seconds > first else 0
+        first = self._first(horizon)
+        more = math.floor((seconds - first) / self._further(horizon)) if seconds > first else 0
         return max(1, min(cap, 1 + more))

@@ -324,7 +324,8 @@ class MpcController:
         if self.handles.plan is not None and self._state_plan is not None:
             self.handles.plan.reference = self._state_plan[sim_step + self._offsets[-1]]
 
-    def _iterate(self, xs: list, us: list, iterations: int, deadline: float) -> int:
+    def _iterate(self, xs: list, us: list, iterations: int, deadline: float,
+                 init_reg: float) -> int:  # fmt: skip
         """One iteration per call until converged, capped, or the next would miss ``deadline``.
 
         Returns the iterations done.
@@ -334,7 +335,7 @@ class MpcController:
         """
         solver = self.solver
         start = time.perf_counter()
-        solver.solve(xs, us, 1, False, self._reg if self._warm_reg else float("nan"))
+        solver.solve(xs, us, 1, False, init_reg)
         n, now = 1, time.perf_counter()
         while n < iterations and solver.stop >= solver.th_stop:
             if now + (now - start) / n > deadline:
@@ -356,14 +357,13 @@ class MpcController:
         else:
             xs = [x] * (self.settings.horizon + 1)
             us = [self.factory.u_ref] * self.settings.horizon
+        # NaN: Crocoddyl starts from its minimum regularisation.
+        init_reg = self._reg if self._warm_reg and warm else math.nan
         if deadline is None:
-            if self._warm_reg and warm:
-                self.solver.solve(xs, us, iterations, False, self._reg)
-            else:
-                self.solver.solve(xs, us, iterations, False)
+            self.solver.solve(xs, us, iterations, False, init_reg)
             done = int(self.solver.iter)
         else:
-            done = self._iterate(xs, us, iterations, deadline)
+            done = self._iterate(xs, us, iterations, deadline, init_reg)
         self._reg = max(float(self.solver.preg), self._reg_min)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
