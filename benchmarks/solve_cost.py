@@ -3,8 +3,9 @@
 Run: python benchmarks/solve_cost.py
 Runs experiment-1 setpoints whose solves take 1 to MAX_FAST_ITERATIONS (20) iterations
 (deadline budget off), each in its own process pinned to the last core (the other cores keep
-the OS and this script), and records every online solve's time and iteration count. Per (horizon, iterations) group with 5
-or more solves it takes the 99th percentile, then fits the smallest linear model
+the OS and this script), and records every online solve's time and iteration count. Per
+(horizon, iterations) group with 5 or more solves it takes the 99th percentile, then fits the
+smallest linear model
 ``fixed + H * first_per_node + (n - 1) * (iteration + H * iteration_per_node)`` that lies on or
 above every group (a linear programme), and prints it as the SolveCost to use.
 """
