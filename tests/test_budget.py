@@ -13,7 +13,7 @@ COST = SolveCost(fixed_s=1e-4, first_per_node_s=4e-5, iteration_s=1e-5, iteratio
 
 @pytest.mark.parametrize("name", ["fixed_s", "first_per_node_s", "iteration_s",
                                   "iteration_per_node_s"])  # fmt: skip
-@pytest.mark.parametrize("value", [-1e-6, float("nan"), float("inf")])
+@pytest.mark.parametrize("value", [-1e-6, float("nan"), float("inf"), "1e-4", None, True])
 def test_solve_cost_is_validated(name, value):
     with pytest.raises(ParameterError, match=name):
         SolveCost(**{name: value})

@@ -39,7 +39,8 @@ class SolveCost:
     def __post_init__(self) -> None:
         for name in ("fixed_s", "first_per_node_s", "iteration_s", "iteration_per_node_s"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
+            numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
+            if not (numeric and math.isfinite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0 [s]")
         if self.iteration_s + self.iteration_per_node_s <= 0:
             raise ParameterError("iteration_s", self.iteration_s,

@@ -36,6 +36,16 @@ circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the
 20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
 
 
+REGULARIZATION_DECAY = 10.0
+"""Factor the fast strategy divides the warm regularisation by between solves that may take
+two iterations or more (Crocoddyl's own decrease factor). Kept whole, a regularisation
+raised by one hard solve lingers: the next solves take small steps and stall at their cap,
+and at H 5 two far x setpoints fell where the baseline balances (experiment 1, human-like
+f = 1 and standard f = 4). With a single iteration per solve (H 20, f = 1) a solve started
+too low has no second iteration to recover in: there the decay made 15 runs fall, so it is
+kept whole (benchmarks/results/ablations/FORMER_STRATEGY.md)."""
+
+
 @dataclass(frozen=True)
 class MpcSettings:
     """Receding-horizon settings.
@@ -66,7 +76,11 @@ class MpcSettings:
             Where the task changes fast, a solve that starts at the minimum first rejects
             every step length of several line searches (each a full set of rollouts) while
             its regularisation grows tenfold per iteration.
-        warmup_iterations: Iterations of the first solve at reset (not counted as online time).
+        regularization_decay: With ``warm_regularization``: a solve starts at the
+            regularisation the previous one ended with divided by this [-] (at least
+            Crocoddyl's minimum; 1 keeps it; ``None``: :data:`REGULARIZATION_DECAY` where a
+            solve may take two iterations or more, 1 where it has one).
+        warmup_iterations        warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
         sim_dt: Simulation (MuJoCo) timestep [s].
@@ -95,6 +109,7 @@ class MpcSettings:
     solve_cost: SolveCost = field(default_factory=SolveCost)
     deadline_guard: bool = False
     warm_regularization: bool | None = None
+    regularization_decay: float | None = None  # [-]
     feedback: bool | None = None
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
@@ -128,6 +143,12 @@ class MpcSettings:
             raise ParameterError("solve_cost", self.solve_cost, "a SolveCost")
         if not (math.isfinite(self.deadline_share) and 0 < self.deadline_share <= 1):
             raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
+        if self.regularization_decay is not None and not (
+                isinstance(self.regularization_decay, (int, float))
+                and math.isfinite(self.regularization_decay)
+                and self.regularization_decay >= 1):  # fmt: skip
+            raise ParameterError("regularization_decay", self.regularization_decay,
+                                 "a finite number >= 1")  # fmt: skip
         for name in ("sim_dt", "angle_beta"):
             value = getattr(self, name)
             if not (math.isfinite(value) and value > 0):
@@ -185,6 +206,13 @@ class MpcSettings:
         if self.warm_regularization is not None:
             return self.warm_regularization
         return self.strategy == "fast"
+
+    @property
+    def reg_decay(self) -> float:
+        """Factor the warm regularisation is divided by between solves (1: kept whole)."""
+        if self.regularization_decay is not None:
+            return float(self.regularization_decay)
+        return REGULARIZATION_DECAY
 
     @property
     def use_feedback(self) -> bool:
@@ -296,6 +324,7 @@ class MpcController:
         self._budget_s = settings.deadline_share * settings.node_dt
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
         self._warm_reg = settings.use_warm_regularization
+        self._reg_decay = settings.reg_decay
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
 
@@ -364,7 +393,7 @@ class MpcController:
             done = int(self.solver.iter)
         else:
             done = self._iterate(xs, us, iterations, deadline, init_reg)
-        self._reg = max(float(self.solver.preg), self._reg_min)
+        self._reg = max(float(self.solver.preg) / self._reg_decay, self._reg_min)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
         self._u0[:] = self._us[0]
