@@ -36,7 +36,7 @@ circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the
 20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
 
 
-REGULARIZATION_DECAY = 10.0
+REGULARIZATION_DECAY = 100.0
 """Factor the fast strategy divides the warm regularisation by between solves that may take
 two iterations or more (Crocoddyl's own decrease factor). Kept whole, a regularisation
 raised by one hard solve lingers: the next solves take small steps and stall at their cap,
@@ -212,7 +212,7 @@ class MpcSettings:
         """Factor the warm regularisation is divided by between solves (1: kept whole)."""
         if self.regularization_decay is not None:
             return float(self.regularization_decay)
-        return REGULARIZATION_DECAY
+        return REGULARIZATION_DECAY if self.iterations > 1 else 1.0
 
     @property
     def use_feedback(self) -> bool:
