@@ -5,7 +5,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, run
-from pacro.control.mpc import MAX_FAST_ITERATIONS
+from pacro.control.mpc import MAX_FAST_ITERATIONS, REGULARIZATION_DECAY
 from pacro.exceptions import ParameterError
 
 COST = SolveCost(fixed_s=1e-4, first_per_node_s=4e-5, iteration_s=1e-5, iteration_per_node_s=4e-5)
@@ -87,3 +87,30 @@ def test_warm_regularization_makes_the_budget_balance_a_setpoint_step():
     assert not warm.fell and cold.fell
     assert not MpcSettings(strategy="baseline").use_warm_regularization
 
+
+
+def test_regularization_decay_needs_a_second_iteration():
+    assert MpcSettings(horizon=20, factor=1).iterations == 1
+    assert MpcSettings(horizon=20, factor=1).reg_decay == 1.0
+    assert MpcSettings(horizon=5, factor=4).reg_decay == REGULARIZATION_DECAY
+    assert MpcSettings(horizon=20, factor=1, regularization_decay=3).reg_decay == 3.0
+    assert MpcSettings(horizon=5, factor=4, regularization_decay=1).reg_decay == 1.0
+
+
+@pytest.mark.parametrize("value", [0.5, 0, float("nan"), float("inf"), "10", True])
+def test_regularization_decay_is_validated(value):
+    with pytest.raises(ParameterError, match="regularization_decay"):
+        MpcSettings(regularization_decay=value)
+
+
+def test_regularization_decay_balances_a_far_setpoint():
+    # Standard configuration, H 10 f 4 (13 iterations), 15 cm along -x: a regularisation kept
+    # whole after the hard first solves stalls the next ones at their cap and the pendulum
+    # falls within 0.7 s; divided by ten per solve, the solves converge and it balances.
+    task = SetpointTask("x", 0.15, -1)
+    kept = run(task, RunConfig(configuration="standard", controller="mpc", duration=1.0,
+                               mpc=MpcSettings(horizon=10, factor=4,
+                                               regularization_decay=1)))  # fmt: skip
+    decayed = run(task, RunConfig(configuration="standard", controller="mpc", duration=1.0,
+                                  mpc=MpcSettings(horizon=10, factor=4)))  # fmt: skip
+    assert kept.fell and not decayed.fell

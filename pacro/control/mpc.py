@@ -17,9 +17,9 @@ from .trajectories import Trajectory
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
-(previous solution and regularisation) that stops at convergence (mostly one iteration) or at
-the deadline budget, feedback gains between solves, plans
-with a 10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
+(previous solution, and a tenth of its regularisation) that stops at convergence (mostly one
+iteration) or at the deadline budget, feedback gains between solves, plans with a 10 % torque
+margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
 :meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
 path is tracked."""
 
@@ -36,7 +36,7 @@ circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the
 20 % costs the spiral its accuracy (benchmarks/results/ablations/README.md)."""
 
 
-REGULARIZATION_DECAY = 100.0
+REGULARIZATION_DECAY = 10.0
 """Factor the fast strategy divides the warm regularisation by between solves that may take
 two iterations or more (Crocoddyl's own decrease factor). Kept whole, a regularisation
 raised by one hard solve lingers: the next solves take small steps and stall at their cap,
@@ -80,7 +80,7 @@ class MpcSettings:
             regularisation the previous one ended with divided by this [-] (at least
             Crocoddyl's minimum; 1 keeps it; ``None``: :data:`REGULARIZATION_DECAY` where a
             solve may take two iterations or more, 1 where it has one).
-        warmup_iterations        warmup_iterations: Iterations of the first solve at reset (not counted as online time).
+        warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
         sim_dt: Simulation (MuJoCo) timestep [s].
@@ -143,10 +143,10 @@ class MpcSettings:
             raise ParameterError("solve_cost", self.solve_cost, "a SolveCost")
         if not (math.isfinite(self.deadline_share) and 0 < self.deadline_share <= 1):
             raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
-        if self.regularization_decay is not None and not (
-                isinstance(self.regularization_decay, (int, float))
-                and math.isfinite(self.regularization_decay)
-                and self.regularization_decay >= 1):  # fmt: skip
+        decay = self.regularization_decay
+        if decay is not None and not (
+                isinstance(decay, (int, float)) and not isinstance(decay, bool)
+                and math.isfinite(decay) and decay >= 1):  # fmt: skip
             raise ParameterError("regularization_decay", self.regularization_decay,
                                  "a finite number >= 1")  # fmt: skip
         for name in ("sim_dt", "angle_beta"):

@@ -300,7 +300,8 @@ def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
               "all four, so configuration rankings partly measure how well one set suits each.",
               "- `baseline` is the report's solving (full actuation with zero hinge bounds, "
               "up to 100 BoxFDDP iterations per solve); `fast` is pacro's real-time strategy "
-              "(solves warm-started from the previous solution and regularisation that stop at "
+              "(solves warm-started from the previous solution and a tenth of its "
+              "regularisation that stop at "
               "convergence or at a deadline budget of 1 to 20 iterations, feedback gains "
               "between solves, plans with a 10 % torque margin, and on paths and in PMPC the "
               "smooth weights: a joint-acceleration cost about the plan's accelerations and "
