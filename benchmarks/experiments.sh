@@ -6,12 +6,13 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=benchmarks/results/experiments
-# The fast strategy's grids run one at a time on the last core (--workers 1): their deadline
-# misses are a goal, and a run sharing the machine with another is preempted by the OS.
+# The fast strategy's experiment-1 grids (their deadline misses are a goal) and the paths run one at
+# a time on the last core (--workers 1): a run sharing the machine with another is preempted by the
+# OS, and two at a time the paths' solves at their iteration cap missed hundreds of deadlines.
 declare -A SWEEPS=(
   [exp1_mpc_fast_default]="setpoints --controller mpc --workers 1 --out $R/exp1_mpc_fast_default"
   [exp1_pmpc_fast_default]="setpoints --controller pmpc --workers 1 --out $R/exp1_pmpc_fast_default"
-  [paths]="paths --out $R/paths"
+  [paths]="paths --workers 1 --out $R/paths"
   [beta_pmpc]="setpoints --controller pmpc --config rotated --horizon 20 --factor 4 --beta 0.8,1.0,1.2,1.4 --out $R/beta_pmpc"
   [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
   [exp1_mpc_baseline_default]="setpoints --controller mpc --strategy baseline --out $R/exp1_mpc_baseline_default"

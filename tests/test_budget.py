@@ -1,5 +1,7 @@
 """The fast strategy's deadline budget: the solve-time model and the iteration caps it sets."""
 
+from dataclasses import replace
+
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -114,3 +116,11 @@ def test_regularization_decay_balances_a_far_setpoint():
     decayed = run(task, RunConfig(configuration="standard", controller="mpc", duration=1.0,
                                   mpc=MpcSettings(horizon=10, factor=4)))  # fmt: skip
     assert kept.fell and not decayed.fell
+
+
+def test_pmpc_keeps_the_warm_regularisation_whole():
+    mpc = MpcSettings(horizon=10, factor=4)
+    assert mpc.for_run("mpc", False).reg_decay == REGULARIZATION_DECAY
+    assert mpc.for_run("mpc", True).reg_decay == REGULARIZATION_DECAY
+    assert mpc.for_run("pmpc", False).reg_decay == 1.0
+    assert replace(mpc, regularization_decay=5).for_run("pmpc", True).reg_decay == 5.0

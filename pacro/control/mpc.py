@@ -17,9 +17,9 @@ from .trajectories import Trajectory
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
-(previous solution, and a tenth of its regularisation) that stops at convergence (mostly one
-iteration) or at the deadline budget, feedback gains between solves, plans with a 10 % torque
-margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
+(previous solution and regularisation, a tenth of it in plain MPC) that stops at convergence
+(mostly one iteration) or at the deadline budget, feedback gains between solves, plans with a
+10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
 :meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
 path is tracked."""
 
@@ -37,13 +37,15 @@ circle the time at a limit drops from 10 % of the steps (J3) to below 1 % at the
 
 
 REGULARIZATION_DECAY = 10.0
-"""Factor the fast strategy divides the warm regularisation by between solves that may take
+"""Factor plain MPC (fast) divides the warm regularisation by between solves that may take
 two iterations or more (Crocoddyl's own decrease factor). Kept whole, a regularisation
 raised by one hard solve lingers: the next solves take small steps and stall at their cap,
-and at H 5 two far x setpoints fell where the baseline balances (experiment 1, human-like
-f = 1 and standard f = 4). With a single iteration per solve (H 20, f = 1) a solve started
-too low has no second iteration to recover in: there the decay made 15 runs fall, so it is
-kept whole (benchmarks/results/ablations/FORMER_STRATEGY.md)."""
+and far setpoints fall where the baseline balances (experiment 1: 6 falls, two cells worse
+than the baseline; with the decay 1 fall, none). With a single iteration per solve (H 20,
+f = 1) a solve started too low has no second iteration to recover in: there the decay made
+15 runs fall, so it is kept whole. PMPC keeps it whole too (:meth:`MpcSettings.for_run`):
+on its experiment-1 grid the decay changed no fall, on the paths it made the standard
+configuration's figure-eight (xy) fall (benchmarks/results/ablations/FORMER_STRATEGY.md)."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +81,8 @@ class MpcSettings:
         regularization_decay: With ``warm_regularization``: a solve starts at the
             regularisation the previous one ended with divided by this [-] (at least
             Crocoddyl's minimum; 1 keeps it; ``None``: :data:`REGULARIZATION_DECAY` where a
-            solve may take two iterations or more, 1 where it has one).
+            solve may take two iterations or more, 1 where it has one, and 1 for PMPC, see
+            :meth:`for_run`).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -159,12 +162,17 @@ class MpcSettings:
 
         Plain MPC on a moving path has no plan to look beyond its horizon: with the fast
         strategy (and no tail given) it gets a stretched horizon (the last half of the nodes
-        twice as long).
+        twice as long). PMPC keeps the warm regularisation whole (no
+        ``regularization_decay`` given): its solves follow a plan, the decay changed no fall
+        of experiment 1's PMPC grid and made a path fall (:data:`REGULARIZATION_DECAY`).
         """
-        if (controller == "mpc" and moving_path and self.strategy == "fast"
-                and self.tail_nodes is None):  # fmt: skip
-            return replace(self, tail_nodes=self.horizon // 2)
-        return self
+        settings = self
+        fast = self.strategy == "fast"
+        if controller == "mpc" and moving_path and fast and self.tail_nodes is None:
+            settings = replace(settings, tail_nodes=self.horizon // 2)
+        if controller == "pmpc" and fast and self.regularization_decay is None:
+            settings = replace(settings, regularization_decay=1.0)
+        return settings
 
     @property
     def node_dt(self) -> float:
