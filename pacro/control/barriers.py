@@ -20,6 +20,7 @@ from dataclasses import dataclass
 import crocoddyl
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import BarrierDomainError, ParameterError
 
 
@@ -46,9 +47,9 @@ class LogBarrier:
             raise ParameterError("lower/upper", (self.lower, self.upper), "of equal length")
         if self.weights is not None and len(self.weights) != len(self.lower):
             raise ParameterError("weights", self.weights, f"{len(self.lower)} values")
-        if not (math.isfinite(self.beta) and self.beta > 0):
+        if not (is_finite(self.beta) and self.beta > 0):
             raise ParameterError("beta", self.beta, "a finite number > 0")
-        if self.delta is not None and not (math.isfinite(self.delta) and self.delta > 0):
+        if self.delta is not None and not (is_finite(self.delta) and self.delta > 0):
             raise ParameterError("delta", self.delta, "a finite number > 0, or None (strict)")
         for i, (lo, hi) in enumerate(zip(self.lower, self.upper, strict=True)):
             if math.isnan(lo) or math.isnan(hi) or not lo < hi:

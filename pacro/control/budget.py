@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError
 
 
@@ -39,8 +40,7 @@ class SolveCost:
     def __post_init__(self) -> None:
         for name in ("fixed_s", "first_per_node_s", "iteration_s", "iteration_per_node_s"):
             value = getattr(self, name)
-            numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
-            if not (numeric and math.isfinite(value) and value >= 0):
+            if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0 [s]")
         if self.iteration_s + self.iteration_per_node_s <= 0:
             raise ParameterError("iteration_s", self.iteration_s,

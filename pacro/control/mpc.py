@@ -9,6 +9,7 @@ from dataclasses import dataclass, field, replace
 import crocoddyl
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .budget import SolveCost
 from .problem import N_ARM, ProblemFactory, ProblemSettings
@@ -144,18 +145,18 @@ class MpcSettings:
             raise ParameterError("tail_factor", self.tail_factor, "an integer >= 1")
         if not isinstance(self.solve_cost, SolveCost):
             raise ParameterError("solve_cost", self.solve_cost, "a SolveCost")
-        if not (math.isfinite(self.deadline_share) and 0 < self.deadline_share <= 1):
+        if not (is_finite(self.deadline_share) and 0 < self.deadline_share <= 1):
             raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
         decay = self.regularization_decay
-        if decay is not None and not (
-                isinstance(decay, (int, float)) and not isinstance(decay, bool)
-                and math.isfinite(decay) and decay >= 1):  # fmt: skip
+        if decay is not None and not (is_finite(decay) and decay >= 1):
             raise ParameterError("regularization_decay", self.regularization_decay,
                                  "a finite number >= 1")  # fmt: skip
         for name in ("sim_dt", "angle_beta"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
+            if not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
+        if not (is_finite(self.angle_margin) and self.angle_margin >= 0):
+            raise ParameterError("angle_margin", self.angle_margin, "a finite number >= 0 [rad]")
 
     def for_run(self, controller: str, moving_path: bool) -> MpcSettings:
         """The settings the strategy uses for a controller on a task.

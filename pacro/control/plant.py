@@ -12,6 +12,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import FRICTIONS, ModelOptions, WamParams
 
@@ -20,7 +21,7 @@ _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
 def _finite(name: str, value: float, low: float | None = None, strict: bool = False) -> None:
-    ok = math.isfinite(value) and (low is None or (value > low if strict else value >= low))
+    ok = is_finite(value) and (low is None or (value > low if strict else value >= low))
     if not ok:
         bound = "" if low is None else f" {'>' if strict else '>='} {low}"
         raise ParameterError(name, value, f"a finite number{bound}")

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from dataclasses import dataclass
 
@@ -10,6 +9,7 @@ import crocoddyl
 import numpy as np
 import pinocchio as pin
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError
 from .problem import ProblemFactory
 from .trajectories import Trajectory
@@ -34,9 +34,9 @@ class PreplanSettings:
     max_iterations: int = 200
 
     def __post_init__(self) -> None:
-        if not (math.isfinite(self.node_dt) and self.node_dt > 0):
+        if not (is_finite(self.node_dt) and self.node_dt > 0):
             raise ParameterError("node_dt", self.node_dt, "a finite number > 0 [s]")
-        if not (math.isfinite(self.velocity_penalty) and self.velocity_penalty >= 0):
+        if not (is_finite(self.velocity_penalty) and self.velocity_penalty >= 0):
             raise ParameterError("velocity_penalty", self.velocity_penalty, "a number >= 0")
         if self.crop_step is not None and self.crop_step < 1:
             raise ParameterError("crop_step", self.crop_step, "an integer >= 1, or None")

@@ -9,6 +9,7 @@ import crocoddyl
 import numpy as np
 import pinocchio as pin
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .actuation import ACTUATIONS, make_actuation
 from .barriers import ActivationModelLogBarrier, LogBarrier
@@ -67,7 +68,7 @@ class CostWeights:
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
-            if not (isinstance(value, int | float) and math.isfinite(value) and value >= 0):
+            if not (is_finite(value) and value >= 0):
                 raise ParameterError(f"weights.{name}", value, "a finite number >= 0")
 
     @classmethod
@@ -166,13 +167,13 @@ class ProblemSettings:
             raise UnknownNameError("actuation", self.actuation, ACTUATIONS)
         if self.joint_barrier not in JOINT_BARRIERS:
             raise UnknownNameError("joint barrier", self.joint_barrier, JOINT_BARRIERS)
-        if not (math.isfinite(self.torque_rate) and self.torque_rate >= 0):
+        if not (is_finite(self.torque_rate) and self.torque_rate >= 0):
             raise ParameterError("torque_rate", self.torque_rate, "a finite number >= 0")
-        if not (math.isfinite(self.torque_margin) and 0 <= self.torque_margin < 1):
+        if not (is_finite(self.torque_margin) and 0 <= self.torque_margin < 1):
             raise ParameterError("torque_margin", self.torque_margin, "in [0, 1)")
-        for name in ("barrier_beta", "barrier_delta", "limit_margin"):
+        for name in ("barrier_beta", "barrier_delta", "limit_margin", "hinge_penalty"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
+            if not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
 
 
@@ -373,7 +374,7 @@ class ProblemFactory:
         if n_nodes < 1:
             raise ParameterError("nodes", n_nodes, "an integer >= 1")
         dts = [float(dt)] * n_nodes if np.isscalar(dt) else [float(d) for d in dt]
-        if len(dts) != n_nodes or not all(math.isfinite(d) and d > 0 for d in dts):
+        if len(dts) != n_nodes or not all(is_finite(d) and d > 0 for d in dts):
             raise ParameterError("dt", dt, f"a duration > 0 or {n_nodes} of them")
         handles = NodeHandles()
         running = []

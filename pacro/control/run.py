@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import logging
-import math
 import time
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
@@ -71,8 +71,10 @@ class RunConfig:
         get_configuration(self.configuration)
         if self.controller not in CONTROLLERS:
             raise UnknownNameError("controller", self.controller, CONTROLLERS)
-        if not (math.isfinite(self.duration) and self.duration > 0):
+        if not (is_finite(self.duration) and self.duration > 0):
             raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
+        if not (is_finite(self.fall_angle_deg) and 0 < self.fall_angle_deg <= 180):
+            raise ParameterError("fall_angle_deg", self.fall_angle_deg, "in (0, 180] [deg]")
 
 
 @dataclass(frozen=True)

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import logging
-import math
 from dataclasses import dataclass
 from typing import Protocol
 
 import mujoco
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError
 from .plant import Actuator, Disturbances, PlantSettings, Push, SensingSettings, Sensor
 
@@ -122,7 +122,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     """
     if steps < 1 or targets.shape[0] < steps:
         raise ParameterError("steps", steps, f"in [1, {targets.shape[0]}]")
-    if not (math.isfinite(fall_angle_deg) and 0 < fall_angle_deg <= 180):
+    if not (is_finite(fall_angle_deg) and 0 < fall_angle_deg <= 180):
         raise ParameterError("fall_angle_deg", fall_angle_deg, "in (0, 180]")
     route_mujoco_warnings()
     data = mujoco.MjData(mj_model)

@@ -6,12 +6,12 @@ Every generator returns offsets from the initial tip position sampled on the sim
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, TrajectoryFileError, UnknownNameError
 
 DIRECTIONS = {"x": 0, "y": 1, "z": 2}
@@ -69,9 +69,9 @@ class Trajectory:
 
 
 def _grid(duration: float, dt: float) -> np.ndarray:
-    if not (math.isfinite(duration) and duration > 0):
+    if not (is_finite(duration) and duration > 0):
         raise ParameterError("duration", duration, "a finite number > 0")
-    if not (math.isfinite(dt) and 0 < dt <= duration):
+    if not (is_finite(dt) and 0 < dt <= duration):
         raise ParameterError("dt", dt, f"in (0, duration = {duration}]")
     n = int(round(duration / dt))
     return np.arange(n + 1) * dt
@@ -86,7 +86,7 @@ def _ramp(t: np.ndarray, ramp_time: float) -> np.ndarray:
 
 
 def _check_shape(radius: float, omega: int) -> None:
-    if not (math.isfinite(radius) and radius > 0):
+    if not (is_finite(radius) and radius > 0):
         raise ParameterError("radius", radius, "a finite number > 0 [m]")
     if not isinstance(omega, int) or omega == 0:
         raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
@@ -121,7 +121,7 @@ def setpoint(
         raise UnknownNameError("direction", direction, DIRECTIONS)
     if orientation not in (-1, 1):
         raise ParameterError("orientation", orientation, "-1 or 1")
-    if not (math.isfinite(distance) and distance >= 0):
+    if not (is_finite(distance) and distance >= 0):
         raise ParameterError("distance", distance, "a finite number >= 0 [m]")
     t = _grid(duration, dt)
     target = np.asarray(p0, dtype=float).copy()
@@ -166,7 +166,7 @@ def spiral(
     The height rises linearly over the first half and returns over the second; the trajectory
     starts at ``p0``.
     """
-    if not math.isfinite(height):
+    if not is_finite(height):
         raise ParameterError("height", height, "a finite number [m]")
     t, phase, offset, (a, b, n) = _planar(radius, omega, duration, dt, plane)
     offset[:, a] = radius * np.sin(phase)

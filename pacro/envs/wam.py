@@ -10,6 +10,7 @@ import gymnasium as gym
 import mujoco
 import numpy as np
 
+from .._numbers import is_finite
 from ..control import SetpointTask, Task
 from ..control.simulation import FALL_ANGLE_DEG, pendulum_angle_deg, route_mujoco_warnings
 from ..exceptions import ParameterError
@@ -33,7 +34,7 @@ class RewardWeights:
     def __post_init__(self) -> None:
         for name in ("position", "tilt", "torque"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
+            if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
 
 
@@ -74,9 +75,9 @@ class WamPendulumEnv(gym.Env):
             raise ParameterError("render_mode", render_mode, "None or 'rgb_array'")
         if not (isinstance(frame_skip, int) and frame_skip >= 1):
             raise ParameterError("frame_skip", frame_skip, "an integer >= 1")
-        if not (math.isfinite(init_noise) and init_noise >= 0):
+        if not (is_finite(init_noise) and init_noise >= 0):
             raise ParameterError("init_noise", init_noise, "a finite number >= 0 [rad]")
-        if not (math.isfinite(duration) and duration > 0):
+        if not (is_finite(duration) and duration > 0):
             raise ParameterError("duration", duration, "a finite number > 0 [s]")
         route_mujoco_warnings()
         self.task = task or SetpointTask("x", 0.1, -1)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
-import math
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 
+from .._numbers import is_finite
 from ..control import (
     CONTROLLERS,
     STRATEGIES,
@@ -116,7 +116,7 @@ class RunSpec:
         ):
             if value not in choices:
                 raise UnknownNameError(name, value, choices)
-        if not (math.isfinite(self.duration) and self.duration > 0):
+        if not (is_finite(self.duration) and self.duration > 0):
             raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
         self.mpc_settings()  # horizon, factor and beta are checked where they are defined
         self.build_task()

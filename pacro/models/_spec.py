@@ -12,6 +12,7 @@ from typing import Literal
 
 import numpy as np
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError
 from ._transforms import inertia_matrix
 
@@ -25,12 +26,12 @@ def _check_finite(name: str, values: tuple[float, ...]) -> None:
 
 
 def _check_positive(name: str, value: float) -> None:
-    if not (math.isfinite(value) and value > 0.0):
+    if not (is_finite(value) and value > 0.0):
         raise ParameterError(name, value, "a finite number > 0")
 
 
 def _check_nonnegative(name: str, value: float) -> None:
-    if not (math.isfinite(value) and value >= 0.0):
+    if not (is_finite(value) and value >= 0.0):
         raise ParameterError(name, value, "a finite number >= 0")
 
 
@@ -184,7 +185,7 @@ class Joint:
         if self.kind == "revolute":
             if abs(float(np.linalg.norm(self.axis)) - 1.0) > 1e-9:
                 raise ParameterError(f"joint {self.name}.axis", self.axis, "a unit vector")
-            if not (math.isfinite(self.lower) and math.isfinite(self.upper)):
+            if not (is_finite(self.lower) and is_finite(self.upper)):
                 raise ParameterError(
                     f"joint {self.name}.lower/upper", (self.lower, self.upper), "finite"
                 )

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .wam import MOUNTS
 
@@ -26,7 +26,7 @@ class Configuration:
     def __post_init__(self) -> None:
         if self.mount not in MOUNTS:
             raise UnknownNameError("mount", self.mount, MOUNTS)
-        if len(self.q) != 6 or not all(math.isfinite(v) for v in self.q):
+        if len(self.q) != 6 or not all(is_finite(v) for v in self.q):
             raise ParameterError(f"configuration {self.name}.q", self.q, "six finite angles")
 
 

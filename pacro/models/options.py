@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
 
@@ -34,9 +34,9 @@ class ModelOptions:
     def __post_init__(self) -> None:
         for name in ("pendulum_length", "pendulum_mass", "pendulum_radius"):
             value = getattr(self, name)
-            if value is not None and not (math.isfinite(value) and value > 0):
+            if value is not None and not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
-        if self.armature is not None and not (math.isfinite(self.armature)
+        if self.armature is not None and not (is_finite(self.armature)
                                               and self.armature >= 0):  # fmt: skip
             raise ParameterError("armature", self.armature, "a finite number >= 0 [kg m^2]")
         if self.torque_limits is not None and self.torque_limits not in TORQUE_LIMITS:

@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, replace
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from ._spec import Frame, Geometry, Inertial, Joint, Link, Pose, RobotDescription
 
@@ -137,7 +138,7 @@ class PendulumParams:
     def __post_init__(self) -> None:
         for name in ("length", "mass", "radius"):
             value = getattr(self, name)
-            if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
+            if not (is_finite(value) and value > 0):
                 raise ParameterError(f"pendulum.{name}", value, "a finite number > 0")
 
     @property
@@ -155,7 +156,7 @@ def _four(name: str, values: tuple[float, ...], positive: bool) -> None:
     if len(values) != 4:
         raise ParameterError(name, values, "four values, one per arm joint")
     for v in values:
-        ok = math.isfinite(v) and (v > 0 if positive else v >= 0)
+        ok = is_finite(v) and (v > 0 if positive else v >= 0)
         if not ok:
             raise ParameterError(name, values, "finite numbers " + ("> 0" if positive else ">= 0"))
 
@@ -202,7 +203,7 @@ class WamParams:
         _four("armature", self.armature, positive=False)
         for name in ("plate_thickness", "pole_length"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value > 0):
+            if not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
 
     @property

@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import asdict, dataclass, field
 
+from .._numbers import is_finite
 from ..exceptions import ParameterError
 
 
@@ -31,7 +31,7 @@ class Tolerances:
     def __post_init__(self) -> None:
         for name in ("atol", "rtol", "rollout_atol", "rollout_horizon"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
+            if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
 
     def bound(self, scale: float) -> float:
@@ -72,7 +72,7 @@ class ValidationSettings:
             raise ParameterError("seed", self.seed, "an integer >= 0")
         for name in ("rollout_time", "velocity_range", "torque_range", "acceleration_range"):
             value = getattr(self, name)
-            if not (math.isfinite(value) and value >= 0):
+            if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
 
 
