@@ -19,6 +19,7 @@ from _record import record
 
 from pacro.control import MpcSettings, RunConfig, SetpointTask, run
 from pacro.control.mpc import MAX_FAST_ITERATIONS
+from pacro.exceptions import PacroError
 
 DEFAULT = ("standard", "mpc", 10, 4, "y", 0.15, -1)
 
@@ -45,10 +46,20 @@ def _run(job: tuple) -> dict:
 
 def main() -> None:
     args = sys.argv[1:]
-    if args and len(args) != 7:
-        sys.exit("usage: cap_scan.py [CONFIGURATION CONTROLLER H F DIRECTION DISTANCE ORIENTATION]")
-    case = DEFAULT if not args else (args[0], args[1], int(args[2]), int(args[3]), args[4],
-                                     float(args[5]), int(args[6]))  # fmt: skip
+    usage = "usage: cap_scan.py [CONFIGURATION CONTROLLER H F DIRECTION DISTANCE ORIENTATION]"
+    try:
+        if args and len(args) != 7:
+            raise ValueError("seven arguments or none")
+        case = DEFAULT if not args else (args[0], args[1], int(args[2]), int(args[3]),
+                                         args[4], float(args[5]), int(args[6]))  # fmt: skip
+        # Bad names and values fail here, before any run starts.
+        configuration, controller, horizon, factor, direction, distance, orientation = case
+        SetpointTask(direction, distance, orientation)
+        RunConfig(configuration=configuration, controller=controller,
+                  mpc=MpcSettings(horizon=horizon, factor=factor))  # fmt: skip
+    except (ValueError, PacroError) as e:
+        print(f"error: {e}\n{usage}", file=sys.stderr)
+        raise SystemExit(2) from None
     variants = ["budget", "baseline", *(str(n) for n in range(1, MAX_FAST_ITERATIONS + 1))]
     with ProcessPoolExecutor(max_workers=1, max_tasks_per_child=1) as pool:
         rows = list(pool.map(_run, [(case, v) for v in variants]))
@@ -59,7 +70,6 @@ def main() -> None:
         lines.append(f"| {r['variant']} | {r['cap']} | {fell} | {r['position_error_m']:.3e} | "
                      f"{r['iterations_mean']:.2f} | {r['deadline_misses']} / {r['solves']} | "
                      f"{r['solve_time_max_s'] * 1e3:.2f} |")  # fmt: skip
-    configuration, controller, horizon, factor, direction, distance, orientation = case
     md = (f"{controller.upper()}, {configuration}, H {horizon}, f = {factor} (deadline "
           f"{factor * 2} ms), setpoint ({direction}, {distance:g}, {orientation:+d}); "
           "`budget` is the default fast strategy, numbered rows cap its iterations instead, "

@@ -97,6 +97,7 @@ def test_regularization_decay_needs_a_second_iteration():
     assert MpcSettings(horizon=5, factor=4).reg_decay == REGULARIZATION_DECAY
     assert MpcSettings(horizon=20, factor=1, regularization_decay=3).reg_decay == 3.0
     assert MpcSettings(horizon=5, factor=4, regularization_decay=1).reg_decay == 1.0
+    assert MpcSettings(horizon=5, factor=4, strategy="baseline").reg_decay == 1.0
 
 
 @pytest.mark.parametrize("value", [0.5, 0, float("nan"), float("inf"), "10", True])

@@ -19,7 +19,8 @@ class SolveCost:
     committed grids, at commit ``7e5f0ef`` (cold regularisation, at most 10 iterations per
     solve). With them neither experiment-1 grid has a solve slower than its control period.
     A refit now (``benchmarks/results/solve_cost.md``) also sees stalled 20-iteration solves
-    and is more cautious at f = 1 (4 and 2 iterations at H 5 and 10 instead of 6 and 3).
+    and is more cautious (caps 4 / 10 / 20, 2 / 5 / 12, 1 / 3 / 6 at H 5 / 10 / 20 and
+    f = 1 / 2 / 4, instead of 6 / 13 / 20, 3 / 6 / 13, 1 / 3 / 6).
     Refit them for another machine.
     Later iterations cost less than the first's references, warm start and rollout, but more
     where the line search fails (one rollout per step length tried).

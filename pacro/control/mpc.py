@@ -219,6 +219,8 @@ class MpcSettings:
     @property
     def reg_decay(self) -> float:
         """Factor the warm regularisation is divided by between solves (1: kept whole)."""
+        if not self.use_warm_regularization:
+            return 1.0
         if self.regularization_decay is not None:
             return float(self.regularization_decay)
         return REGULARIZATION_DECAY if self.iterations > 1 else 1.0
