@@ -132,7 +132,10 @@ def test_studio_web_viewer_serves_a_run_on_localhost(tmp_path):
         import imageio.v3 as iio
 
         shot = tmp_path / "studio.png"
-        for _ in range(6):  # the viewer's first frames take a few seconds on a loaded machine
+        # The viewer's first frames take seconds on a loaded machine (software GL in a
+        # headless browser): retry for up to 90 s; a viewer that never draws still fails.
+        give_up = time.monotonic() + 90
+        while time.monotonic() < give_up:
             time.sleep(3)
             _chromium("--use-gl=swiftshader", "--enable-unsafe-swiftshader",
                       "--window-size=800,600", "--virtual-time-budget=8000",
