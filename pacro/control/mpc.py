@@ -16,6 +16,11 @@ from .problem import N_ARM, ProblemFactory, ProblemSettings
 from .trajectories import Trajectory
 
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
+WARM_STARTS: tuple[str, ...] = ("shift", "rollout")
+"""How a solve is warm-started from the previous solution: ``shift``: its states and controls
+shifted by one node, the first state replaced by the measured one (a gap wherever the plant
+left the prediction; the report's way); ``rollout``: its controls shifted, the states rolled
+out from the measured state through the model (a feasible start)."""
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
 (previous solution and regularisation, a tenth of it in plain MPC) that stops at convergence
@@ -84,6 +89,10 @@ class MpcSettings:
             Crocoddyl's minimum; 1 keeps it; ``None``: :data:`REGULARIZATION_DECAY` where a
             solve may take two iterations or more, 1 where it has one, and 1 for PMPC, see
             :meth:`for_run`).
+        warm_start: One of :data:`WARM_STARTS` (``None``: ``rollout`` for fast, ``shift``
+            for baseline). After a disturbance the shifted start has a large gap at its first
+            node; FDDP spends its iterations closing it and, capped, can return a control
+            from a trajectory that is still infeasible. The rollout starts feasible.
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -114,6 +123,7 @@ class MpcSettings:
     deadline_guard: bool = False
     warm_regularization: bool | None = None
     regularization_decay: float | None = None  # [-]
+    warm_start: str | None = None
     feedback: bool | None = None
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
@@ -131,6 +141,8 @@ class MpcSettings:
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):
                 raise ParameterError(name, value, "an integer >= 1")
+        if self.warm_start is not None and self.warm_start not in WARM_STARTS:
+            raise UnknownNameError("warm_start", self.warm_start, WARM_STARTS)
         if self.max_iterations is not None and not (
             isinstance(self.max_iterations, int) and self.max_iterations >= 1
         ):
@@ -224,6 +236,13 @@ class MpcSettings:
         if self.regularization_decay is not None:
             return float(self.regularization_decay)
         return REGULARIZATION_DECAY if self.iterations > 1 else 1.0
+
+    @property
+    def warm_start_mode(self) -> str:
+        """The warm start actually used (one of :data:`WARM_STARTS`)."""
+        if self.warm_start is not None:
+            return self.warm_start
+        return "rollout" if self.strategy == "fast" else "shift"
 
     @property
     def use_feedback(self) -> bool:
@@ -336,6 +355,7 @@ class MpcController:
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
         self._warm_reg = settings.use_warm_regularization
         self._reg_decay = settings.reg_decay
+        self._rollout = settings.warm_start_mode == "rollout"
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
 
@@ -365,7 +385,7 @@ class MpcController:
             self.handles.plan.reference = self._state_plan[sim_step + self._offsets[-1]]
 
     def _iterate(self, xs: list, us: list, iterations: int, deadline: float,
-                 init_reg: float) -> int:  # fmt: skip
+                 init_reg: float, feasible: bool) -> int:  # fmt: skip
         """One iteration per call until converged, capped, or the next would miss ``deadline``.
 
         Returns the iterations done.
@@ -375,7 +395,7 @@ class MpcController:
         """
         solver = self.solver
         start = time.perf_counter()
-        solver.solve(xs, us, 1, False, init_reg)
+        solver.solve(xs, us, 1, feasible, init_reg)
         n, now = 1, time.perf_counter()
         while n < iterations and solver.stop >= solver.th_stop:
             if now + (now - start) / n > deadline:
@@ -390,20 +410,26 @@ class MpcController:
         """Solve from state ``x`` at ``sim_step``; returns the iterations done."""
         self._set_references(sim_step)
         self.problem.x0 = x
+        feasible = False
         if warm:  # shift the previous solution by one node
-            xs, us = self._xs, self._us
-            xs = [x] + xs[2:] + [xs[-1]]
-            us = us[1:] + [us[-1]]
+            us = self._us[1:] + [self._us[-1]]
+            xs = None
+            if self._rollout:
+                xs = self.problem.rollout(us)
+                # A rollout that diverged (non-finite at its end) falls back to the shift.
+                feasible = bool(np.isfinite(xs[-1]).all())
+            if not feasible:
+                xs = [x] + self._xs[2:] + [self._xs[-1]]
         else:
             xs = [x] * (self.settings.horizon + 1)
             us = [self.factory.u_ref] * self.settings.horizon
         # NaN: Crocoddyl starts from its minimum regularisation.
         init_reg = self._reg if self._warm_reg and warm else math.nan
         if deadline is None:
-            self.solver.solve(xs, us, iterations, False, init_reg)
+            self.solver.solve(xs, us, iterations, feasible, init_reg)
             done = int(self.solver.iter)
         else:
-            done = self._iterate(xs, us, iterations, deadline, init_reg)
+            done = self._iterate(xs, us, iterations, deadline, init_reg, feasible)
         self._reg = max(float(self.solver.preg) / self._reg_decay, self._reg_min)
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
