@@ -10,9 +10,9 @@ from pacro.exceptions import UnknownNameError
 
 def test_warm_start_defaults_and_validation():
     assert WARM_STARTS == ("shift", "rollout")
-    assert MpcSettings().warm_start_mode == "rollout"
+    assert MpcSettings().warm_start_mode == "shift"
     assert MpcSettings(strategy="baseline").warm_start_mode == "shift"  # the report's way
-    assert MpcSettings(warm_start="shift").warm_start_mode == "shift"
+    assert MpcSettings(warm_start="rollout").warm_start_mode == "rollout"
     assert MpcSettings(strategy="baseline", warm_start="rollout").warm_start_mode == "rollout"
     with pytest.raises(UnknownNameError, match="warm_start.*rollout"):
         MpcSettings(warm_start="roll")
@@ -82,6 +82,7 @@ def test_rollout_balances_a_far_setpoint_the_shift_drops():
     # experiment 1's MPC grid where the shifted start fell and the baseline balanced. After
     # the step the plant leaves the prediction by metres per second; the shifted start's gap
     # takes the solves' iterations and they return controls of infeasible trajectories.
+    # (Over the whole grid the rollout falls more often: it is not the default.)
     task = SetpointTask("y", 0.15, -1)
     configs = {w: RunConfig(configuration="standard", controller="mpc", duration=0.5,
                             mpc=MpcSettings(horizon=10, factor=4, warm_start=w))

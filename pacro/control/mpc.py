@@ -20,7 +20,11 @@ WARM_STARTS: tuple[str, ...] = ("shift", "rollout")
 """How a solve is warm-started from the previous solution: ``shift``: its states and controls
 shifted by one node, the first state replaced by the measured one (a gap wherever the plant
 left the prediction; the report's way); ``rollout``: its controls shifted, the states rolled
-out from the measured state through the model (a feasible start)."""
+out from the measured state through the model (a feasible start). Both strategies shift: on
+experiment 1's MPC grid the rollout balanced the one run the shift drops where the baseline
+balances, but fell in 10 runs (shift: 1), in 6 where the baseline balances, and its extra
+forward pass missed 159 deadlines (shift: 0)
+(benchmarks/results/ablations/exp1_mpc_rollout_warm_start)."""
 """``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
 iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
 (previous solution and regularisation, a tenth of it in plain MPC) that stops at convergence
@@ -89,10 +93,10 @@ class MpcSettings:
             Crocoddyl's minimum; 1 keeps it; ``None``: :data:`REGULARIZATION_DECAY` where a
             solve may take two iterations or more, 1 where it has one, and 1 for PMPC, see
             :meth:`for_run`).
-        warm_start: One of :data:`WARM_STARTS` (``None``: ``rollout`` for fast, ``shift``
-            for baseline). After a disturbance the shifted start has a large gap at its first
-            node; FDDP spends its iterations closing it and, capped, can return a control
-            from a trajectory that is still infeasible. The rollout starts feasible.
+        warm_start: One of :data:`WARM_STARTS` (``None``: ``shift``). After a large
+            disturbance the shifted start has a gap at its first node that FDDP spends
+            iterations closing; the rollout starts feasible, but from controls planned for
+            another state, and measured worse on experiment 1 (:data:`WARM_STARTS`).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
             (``None``: on for fast, off for baseline).
@@ -240,9 +244,7 @@ class MpcSettings:
     @property
     def warm_start_mode(self) -> str:
         """The warm start actually used (one of :data:`WARM_STARTS`)."""
-        if self.warm_start is not None:
-            return self.warm_start
-        return "rollout" if self.strategy == "fast" else "shift"
+        return self.warm_start if self.warm_start is not None else "shift"
 
     @property
     def use_feedback(self) -> bool:
