@@ -33,10 +33,10 @@ class SolveCost:
         iteration_per_node_s: Each further iteration, per node [s].
     """
 
-    fixed_s: float = 3.965e-4  # [s]
-    first_per_node_s: float = 3.4e-5  # [s]
-    iteration_s: float = 5.99e-5  # [s]
-    iteration_per_node_s: float = 4.17e-5  # [s]
+    fixed_s: float = 1.37e-4  # [s]
+    first_per_node_s: float = 4.44e-5  # [s]
+    iteration_s: float = 0.0  # [s]
+    iteration_per_node_s: float = 4.27e-5  # [s]
 
     def __post_init__(self) -> None:
         for name in ("fixed_s", "first_per_node_s", "iteration_s", "iteration_per_node_s"):
