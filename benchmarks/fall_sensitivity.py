@@ -42,6 +42,39 @@ def _marks(group: pd.DataFrame) -> str:
     return "".join("F" if f else "." for f in group.sort_values("seed")["fell"])
 
 
+def page(rows: list[dict], noise: float, seeds: int) -> str:
+    """The Markdown page of the runs' outcomes."""
+    df = pd.DataFrame(rows)
+    keys = ["configuration", "horizon", "task"]
+    marks = df.groupby(["strategy", *keys]).apply(_marks, include_groups=False).unstack(0)
+    exact = marks.map(lambda m: m[0] == "F")
+    some = marks.map(lambda m: "F" in m)
+    flips = marks.map(lambda m: "F" in m and "." in m)
+    lines = ["| strategy | runs | fall, exact state | fall with some seed | fall with every "
+             "seed | outcome changes with the noise | falls in the seeded runs |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for s in ("fast", "baseline"):
+        every = marks[s].map(lambda m: "." not in m)
+        seeded = int(marks[s].map(lambda m: m[1:].count("F")).sum())
+        lines.append(f"| {s} | {len(marks)} | {int(exact[s].sum())} | {int(some[s].sum())} | "
+                     f"{int(every.sum())} | {int(flips[s].sum())} | {seeded} of "
+                     f"{len(marks) * seeds} |")  # fmt: skip
+    only_fast = exact["fast"] & ~exact["baseline"]
+    robust_only_fast = marks["fast"].map(lambda m: "." not in m) & ~some["baseline"]
+    lines += ["", "Runs where either strategy falls with some seed (F fell, . balanced; exact "
+              f"state first, then seeds 1..{seeds}):", "",
+              "| configuration | H | setpoint | fast | baseline |", "|---|---|---|---|---|"]
+    for (c, h, t), row in marks[some["fast"] | some["baseline"]].iterrows():
+        lines.append(f"| {c} | {h} | {t} | `{row['fast']}` | `{row['baseline']}` |")
+    cells = ", ".join(f"{c} H {h}" for c, h in CELLS)
+    return (f"Plain MPC, f = {FACTOR}, the report's 18 setpoints in the cells {cells}; "
+            f"each run with the exact state and with Gaussian noise of {noise:g} rad (std) on "
+            f"every joint position read, seeds 1..{seeds}.\n\n" + "\n".join(lines) + "\n\n"
+            f"With the exact state fast falls where the baseline balances in "
+            f"{int(only_fast.sum())} run(s); with every seed while the baseline balances with "
+            f"every seed in {int(robust_only_fast.sum())}.")  # fmt: skip
+
+
 def main() -> None:
     usage = "usage: fall_sensitivity.py [NOISE_RAD [SEEDS]]"
     try:
@@ -60,32 +93,7 @@ def main() -> None:
             for t in REPORT_SETPOINTS for seed in range(seeds + 1)]  # fmt: skip
     with ProcessPoolExecutor(max_workers=2, max_tasks_per_child=1) as pool:
         rows = list(pool.map(_run, jobs))
-    df = pd.DataFrame(rows)
-    keys = ["configuration", "horizon", "task"]
-    marks = df.groupby(["strategy", *keys]).apply(_marks, include_groups=False).unstack(0)
-    exact = marks.map(lambda m: m[0] == "F")
-    some = marks.map(lambda m: "F" in m)
-    flips = marks.map(lambda m: "F" in m and "." in m)
-    lines = ["| strategy | runs | fall, exact state | fall with some seed | fall with every "
-             "seed | outcome changes with the noise |", "|---|---|---|---|---|---|"]
-    for s in ("fast", "baseline"):
-        every = marks[s].map(lambda m: "." not in m)
-        lines.append(f"| {s} | {len(marks)} | {int(exact[s].sum())} | {int(some[s].sum())} | "
-                     f"{int(every.sum())} | {int(flips[s].sum())} |")  # fmt: skip
-    only_fast = exact["fast"] & ~exact["baseline"]
-    robust_only_fast = marks["fast"].map(lambda m: "." not in m) & ~some["baseline"]
-    lines += ["", "Runs where either strategy falls with some seed (F fell, . balanced; exact "
-              f"state first, then seeds 1..{seeds}):", "",
-              "| configuration | H | setpoint | fast | baseline |", "|---|---|---|---|---|"]
-    for (c, h, t), row in marks[some["fast"] | some["baseline"]].iterrows():
-        lines.append(f"| {c} | {h} | {t} | `{row['fast']}` | `{row['baseline']}` |")
-    cells = ", ".join(f"{c} H {h}" for c, h in CELLS)
-    md = (f"Plain MPC, f = {FACTOR}, the report's 18 setpoints in the cells {cells}; "
-          f"each run with the exact state and with Gaussian noise of {noise:g} rad (std) on "
-          f"every joint position read, seeds 1..{seeds}.\n\n" + "\n".join(lines) + "\n\n"
-          f"With the exact state fast falls where the baseline balances in "
-          f"{int(only_fast.sum())} run(s); with every seed while the baseline balances with "
-          f"every seed in {int(robust_only_fast.sum())}.")  # fmt: skip
+    md = page(rows, noise, seeds)
     command = "python benchmarks/fall_sensitivity.py" + ("" if not args else " " + " ".join(args))
     record("fall_sensitivity", rows, md, command)
     print(md)
