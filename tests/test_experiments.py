@@ -116,6 +116,14 @@ def test_execute_records_a_run_that_raises():
     record = execute(spec)  # a 5 m circle: the preplan cannot follow it, or the run falls
     assert record["status"] in ("ok", "fell", "failed")
     assert record["key"] == spec.key and record["task"] == "circle"
+    assert 0 < record["host_probe_ms"] < 1e3  # the host's speed just before the run
+
+
+def test_host_probe_times_a_fixed_workload():
+    from pacro.experiments.probe import host_probe_ms
+
+    small, large = host_probe_ms(repeats=15, size=1000), host_probe_ms(repeats=15, size=10**6)
+    assert 0 < small < large  # a thousand times the work: no clock is that noisy
 
 
 # -- Dask ---------------------------------------------------------------------------------------
@@ -369,7 +377,7 @@ def test_workers_do_not_rerun_the_callers_main_script(monkeypatch):
     assert fake.__file__ == "/nowhere/pacro"
 
 
-def _fake_sweep(folder, strategy, statuses, misses):
+def _fake_sweep(folder, strategy, statuses, misses, probes=None):
     import json as _json
 
     (folder / "records").mkdir(parents=True)
@@ -379,7 +387,22 @@ def _fake_sweep(folder, strategy, statuses, misses):
                "orientation": 1 if i % 2 else -1, "beta": 1.0, "preset": "default",
                "strategy": strategy, "status": status, "deadline_misses": miss,
                "solver_time_s": 1.0 if strategy == "fast" else 10.0, "key": f"{strategy}{i}"}
+        if probes is not None:
+            rec["host_probe_ms"] = probes[i]
         (folder / "records" / f"{strategy}{i}.json").write_text(_json.dumps(rec))
+
+
+def test_compare_reports_the_host_probe_of_runs_with_misses(tmp_path):
+    from pacro.experiments import compare, comparison_markdown
+
+    _fake_sweep(tmp_path / "a", "fast", ["ok"] * 4, [0, 3, 0, 5], [0.2, 0.5, 0.3, 0.7])
+    _fake_sweep(tmp_path / "b", "baseline", ["ok"] * 4, [9] * 4)
+    c = compare(tmp_path / "a", tmp_path / "b")
+    assert c.probe_ms == pytest.approx((0.4, 0.6))
+    assert "0.400 ms median over fast's runs, 0.600 ms over those with misses" in (
+        comparison_markdown(c))
+    _fake_sweep(tmp_path / "old", "fast", ["ok"] * 4, [0, 3, 0, 5])  # records before the probe
+    assert "host probe" not in comparison_markdown(compare(tmp_path / "old", tmp_path / "b"))
 
 
 def test_compare_matches_runs_and_counts_cells(tmp_path):

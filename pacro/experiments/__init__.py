@@ -14,6 +14,7 @@ from .grid import (
     path_grid,
     setpoint_grid,
 )
+from .probe import host_probe_ms
 from .record import STATUSES, execute, failed_record, flatten, ok_record
 from .report import cell_table, falls_table, heatmap_png, write_report
 from .robustness import (
@@ -62,6 +63,7 @@ __all__ = [
     "falls_table",
     "flatten",
     "heatmap_png",
+    "host_probe_ms",
     "ok_record",
     "path_grid",
     "plan_sweep",

@@ -32,6 +32,8 @@ class Comparison:
             of each [s].
         runs: Runs matched (both sweeps hold them).
         unmatched: Runs only one of the two holds.
+        probe_ms: Median host probe of A's runs, and of those with deadline misses [ms]
+            (:func:`~pacro.experiments.probe.host_probe_ms`; NaN where no record has one).
     """
 
     name_a: str
@@ -39,6 +41,7 @@ class Comparison:
     cells: pd.DataFrame
     runs: int
     unmatched: int
+    probe_ms: tuple[float, float] = (float("nan"), float("nan"))
 
     @property
     def worse_cells(self) -> pd.DataFrame:
@@ -63,6 +66,8 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
         OutputError: A folder holds no records, or the two share no run.
     """
     a, b = ResultStore(folder_a).load(), ResultStore(folder_b).load()
+    a = a.rename(columns={"host_probe_ms": "probe_a"})
+    b = b.drop(columns=["host_probe_ms"], errors="ignore")
     keys = [c for c in RUN if c in a.columns and c in b.columns]
     merged = a.merge(b, on=keys, suffixes=("_a", "_b"), how="outer", indicator=True)
     both = merged[merged["_merge"] == "both"]
@@ -79,8 +84,19 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     ).reset_index()  # fmt: skip
     ints = ["falls_a", "falls_b", "a_only", "b_only", "misses_a", "runs_missing_a"]
     cells = cells.astype(dict.fromkeys(ints, int))
+    probe = (pd.to_numeric(both["probe_a"], errors="coerce") if "probe_a" in both
+             else pd.Series(float("nan"), index=both.index))  # fmt: skip
+    probe_ms = (float(probe.median()), float(probe[marked["missed"]].median()))
     return Comparison(_label(a, Path(folder_a)), _label(b, Path(folder_b)), cells,
-                      len(both), int((merged["_merge"] != "both").sum()))  # fmt: skip
+                      len(both), int((merged["_merge"] != "both").sum()), probe_ms)  # fmt: skip
+
+
+def _probe_text(c: Comparison) -> str:
+    every, missed = c.probe_ms
+    if every != every:  # NaN: records from before the probe
+        return ""
+    text = f"; host probe (exp of 1e5 numbers) {every:.3f} ms median over {c.name_a}'s runs"
+    return text + (f", {missed:.3f} ms over those with misses" if missed == missed else "")
 
 
 def comparison_markdown(c: Comparison, command: str = "") -> str:
@@ -101,7 +117,8 @@ def comparison_markdown(c: Comparison, command: str = "") -> str:
                 else "") + ".",
              f"- Deadline misses of {a} (solves slower than f x 2 ms) where the goal asks for "
              f"none (f >= 2, and f = 1 at H <= 10): {int(deadline['misses_a'].sum())} solves "
-             f"in {int(deadline['runs_missing_a'].sum())} of {int(deadline['runs'].sum())} runs.",
+             f"in {int(deadline['runs_missing_a'].sum())} of {int(deadline['runs'].sum())} runs"
+             + _probe_text(c) + ".",
              f"- Total solver time: {a} {t['solver_a_s'].sum():.0f} s, {b} "
              f"{t['solver_b_s'].sum():.0f} s ({c.solver_ratio:.1f}x).", "",
              "| controller | configuration | H | f | runs | falls " + a + " | falls " + b +

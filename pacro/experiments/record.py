@@ -12,6 +12,7 @@ from typing import Any
 import numpy as np
 
 from .grid import RunSpec
+from .probe import host_probe_ms
 
 STATUSES: tuple[str, ...] = ("ok", "fell", "failed")
 """``ok``: balanced to the end; ``fell``: the pendulum fell or the simulation became unstable
@@ -49,18 +50,24 @@ def flatten(tree: dict, prefix: str = "") -> dict:
     return flat
 
 
-def ok_record(spec: RunSpec, summary: dict) -> dict:
-    """The record of a run that completed (balanced or fell): grid keys win over the summary."""
+def ok_record(spec: RunSpec, summary: dict, host_probe: float | None = None) -> dict:
+    """The record of a run that completed (balanced or fell): grid keys win over the summary.
+
+    ``host_probe`` is :func:`~pacro.experiments.probe.host_probe_ms` just before the run [ms].
+    """
     body = flatten(summary)
     body.pop("task", None)  # the summary names figure eights "figureeight"; the grid key wins
     return {**spec.grid_keys(), "key": spec.key, "label": spec.label,
-            "status": "fell" if summary["fell"] else "ok", "error": "", **body}  # fmt: skip
+            "status": "fell" if summary["fell"] else "ok", "error": "", **body,
+            "host_probe_ms": host_probe}  # fmt: skip
 
 
-def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None) -> dict:
+def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None,
+                  host_probe: float | None = None) -> dict:  # fmt: skip
     """The record of a run that raised or whose worker died."""
     return {**spec.grid_keys(), "key": spec.key, "label": spec.label, "status": "failed",
-            "error": error, "fell": None, "wall_time_s": wall_time_s}  # fmt: skip
+            "error": error, "fell": None, "wall_time_s": wall_time_s,
+            "host_probe_ms": host_probe}  # fmt: skip
 
 
 def execute(spec: RunSpec, save_root: str | None = None) -> dict:
@@ -78,6 +85,7 @@ def execute(spec: RunSpec, save_root: str | None = None) -> dict:
     from ..control.simulation import route_mujoco_warnings
 
     route_mujoco_warnings()
+    probe = host_probe_ms()
     start = time.perf_counter()
     try:
         result = run(spec.build_task(), spec.run_config())
@@ -85,7 +93,7 @@ def execute(spec: RunSpec, save_root: str | None = None) -> dict:
         tb = traceback.extract_tb(e.__traceback__)[-1]
         where = f" ({os.path.basename(tb.filename)}:{tb.lineno})" if tb else ""
         return failed_record(spec, f"{type(e).__name__}: {e}{where}",
-                             time.perf_counter() - start)  # fmt: skip
+                             time.perf_counter() - start, probe)  # fmt: skip
     if save_root is not None:
         save_run(result, os.path.join(save_root, spec.key), plots=False)
-    return ok_record(spec, result.summary())
+    return ok_record(spec, result.summary(), probe)

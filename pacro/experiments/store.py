@@ -25,7 +25,7 @@ FIRST_COLUMNS: tuple[str, ...] = (
     "beta", "duration", "status", "fell", "reason", "error", "position_error_m",
     "angle_error_deg", "solver_time_s", "solves", "solve_time_median_s", "solve_time_p95_s",
     "solve_time_max_s", "iterations_mean", "deadline_s", "deadline_misses", "real_time_factor",
-    "preplan_time_s", "wall_time_s", "key",
+    "preplan_time_s", "wall_time_s", "host_probe_ms", "key",
 )  # fmt: skip
 """The columns every sweep table starts with, in this order (the rest follow sorted)."""
 
