@@ -189,6 +189,8 @@ class MpcSettings:
             settings = replace(settings, tail_nodes=self.horizon // 2)
         if controller == "pmpc" and fast and self.regularization_decay is None:
             settings = replace(settings, regularization_decay=1.0)
+        if controller == "mpc" and not moving_path and fast and self.feedback is None:
+            settings = replace(settings, feedback=False)
         return settings
 
     @property
