@@ -48,7 +48,8 @@ def test_rate_cost_only_on_the_first_node_and_follows_the_applied_torque():
     assert "torque_rate" in costs[0] and all("torque_rate" not in c for c in costs[1:])
     assert handles.rate is not None and _factory().build(4, 0.008)[1].rate is None
     # In closed loop the first node's reference is the torque applied at the step before.
-    mpc = MpcSettings(horizon=10, factor=2, problem=ProblemSettings(torque_rate=5.0))
+    mpc = MpcSettings(horizon=10, factor=2, feedback=True,
+                      problem=ProblemSettings(torque_rate=5.0))  # fmt: skip
     p = prepare(SetpointTask(), RunConfig(controller="mpc", mpc=mpc, duration=0.05))
     c = p.controller
     x = np.concatenate([p.q0, np.zeros(6)])
@@ -111,3 +112,31 @@ def test_fast_runs_are_reproducible_without_the_guard():
     a, b = run(SetpointTask(), config), run(SetpointTask(), config)
     np.testing.assert_array_equal(a.record.tau, b.record.tau)
     assert a.metrics.iterations_mean == b.metrics.iterations_mean
+
+
+def test_plain_mpc_on_a_setpoint_holds_each_solves_torque():
+    fast = MpcSettings(horizon=10, factor=4)
+    assert fast.use_feedback  # paths and PMPC apply the gains between solves
+    assert not fast.for_run("mpc", False).use_feedback
+    assert fast.for_run("mpc", True).use_feedback and fast.for_run("pmpc", False).use_feedback
+    assert MpcSettings(feedback=True).for_run("mpc", False).use_feedback  # given wins
+    assert not MpcSettings(strategy="baseline").for_run("pmpc", True).use_feedback
+    p = prepare(SetpointTask(), RunConfig(controller="mpc", mpc=fast, duration=0.05))
+    c = p.controller
+    x = np.concatenate([p.q0, np.zeros(6)])
+    c.reset(x)
+    solved = c.step(x, 0.0).copy()
+    x1 = x.copy()
+    x1[6:] = 0.05  # off the nominal state: held, the torque does not change until the next solve
+    np.testing.assert_array_equal(c.step(x1, 0.002), solved)
+
+
+def test_holding_the_torque_balances_a_far_setpoint_the_gains_drop():
+    # Standard configuration, H 10 f 4, 15 cm along -y: with the gains applied between solves,
+    # J1 at its limit, they drive J3 to 25 rad/s within 8 ms and the pendulum falls 0.13 s
+    # after the step (the one run of experiment 1 where fast fell and the baseline balanced).
+    task = SetpointTask("y", 0.15, -1)
+    runs = {fb: run(task, RunConfig(configuration="standard", controller="mpc", duration=0.5,
+                                    mpc=MpcSettings(horizon=10, factor=4, feedback=fb)))
+            for fb in (None, True)}  # fmt: skip
+    assert not runs[None].fell and runs[True].fell

@@ -84,8 +84,9 @@ def test_rollout_balances_a_far_setpoint_the_shift_drops():
     # takes the solves' iterations and they return controls of infeasible trajectories.
     # (Over the whole grid the rollout falls more often: it is not the default.)
     task = SetpointTask("y", 0.15, -1)
+    # (With the gains applied between solves, as plain MPC did on setpoints then.)
     configs = {w: RunConfig(configuration="standard", controller="mpc", duration=0.5,
-                            mpc=MpcSettings(horizon=10, factor=4, warm_start=w))
+                            mpc=MpcSettings(horizon=10, factor=4, warm_start=w, feedback=True))
                for w in WARM_STARTS}  # fmt: skip
     shifted, rolled = run(task, configs["shift"]), run(task, configs["rollout"])
     assert shifted.fell and not rolled.fell

@@ -16,22 +16,24 @@ from .problem import N_ARM, ProblemFactory, ProblemSettings
 from .trajectories import Trajectory
 
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
+"""``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
+iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
+(previous solution and regularisation, a tenth of it in plain MPC) that stops at convergence
+(mostly one iteration) or at the deadline budget, feedback gains between solves (PMPC and
+paths; plain MPC on a setpoint holds each solve's torque), plans with a 10 % torque margin,
+and (chosen in :func:`pacro.control.run`) the smooth cost presets
+:meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
+path is tracked."""
 WARM_STARTS: tuple[str, ...] = ("shift", "rollout")
 """How a solve is warm-started from the previous solution: ``shift``: its states and controls
 shifted by one node, the first state replaced by the measured one (a gap wherever the plant
 left the prediction; the report's way); ``rollout``: its controls shifted, the states rolled
 out from the measured state through the model (a feasible start). Both strategies shift: on
-experiment 1's MPC grid the rollout balanced the one run the shift drops where the baseline
-balances, but fell in 10 runs (shift: 1), in 6 where the baseline balances, and its extra
+experiment 1's MPC grid (with the gains applied between solves on setpoints, as then) the
+rollout balanced the one run the shift dropped where the baseline balances, but fell in 10
+runs (shift: 1), in 6 where the baseline balances, and its extra
 forward pass missed 159 deadlines (shift: 0)
 (benchmarks/results/ablations/exp1_mpc_rollout_warm_start)."""
-"""``baseline``: the report's way (full actuation with zero hinge bounds, up to 100 BoxFDDP
-iterations per solve, default stopping threshold); ``fast``: pacro's: warm-started BoxFDDP
-(previous solution and regularisation, a tenth of it in plain MPC) that stops at convergence
-(mostly one iteration) or at the deadline budget, feedback gains between solves, plans with a
-10 % torque margin, and (chosen in :func:`pacro.control.run`) the smooth cost presets
-:meth:`CostWeights.smooth_tracking` / :meth:`CostWeights.smooth_setpoint` wherever a plan or a
-path is tracked."""
 
 
 MAX_FAST_ITERATIONS = 20
@@ -99,7 +101,8 @@ class MpcSettings:
             another state, and measured worse on experiment 1 (:data:`WARM_STARTS`).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
-            (``None``: on for fast, off for baseline).
+            (``None``: on for fast, off for baseline; off for plain MPC on a setpoint, see
+            :meth:`for_run`).
         sim_dt: Simulation (MuJoCo) timestep [s].
         tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each instead of
             ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
@@ -182,6 +185,12 @@ class MpcSettings:
         twice as long). PMPC keeps the warm regularisation whole (no
         ``regularization_decay`` given): its solves follow a plan, the decay changed no fall
         of experiment 1's PMPC grid and made a path fall (:data:`REGULARIZATION_DECAY`).
+        Plain MPC on a setpoint holds each solve's torque until the next (no ``feedback``
+        given): after a far step the gains, applied while another joint sits at its torque
+        limit, accelerate a light joint (J3) to tens of rad/s within one control period;
+        with them one run of experiment 1's MPC grid fell where the baseline balances
+        (standard H 10 f = 4, (y, 0.15, -1)), without them none, at the same median error
+        (benchmarks/results/ablations/exp1_mpc_feedback). Paths and PMPC keep them.
         """
         settings = self
         fast = self.strategy == "fast"
