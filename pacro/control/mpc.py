@@ -101,8 +101,11 @@ class MpcSettings:
             another state, and measured worse on experiment 1 (:data:`WARM_STARTS`).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
-            (``None``: on for fast, off for baseline; off for plain MPC on a setpoint, see
-            :meth:`for_run`).
+            (``None``: on for fast, off for baseline).
+        feedback_scaling: With ``feedback``: where the correction would push a joint past
+            its torque limit, scale the whole correction down (every joint alike) until that
+            joint just reaches it, instead of clipping that joint alone (``None``: on for
+            plain MPC on a setpoint, see :meth:`for_run`; off elsewhere, not measured there).
         sim_dt: Simulation (MuJoCo) timestep [s].
         tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each instead of
             ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
@@ -132,6 +135,7 @@ class MpcSettings:
     regularization_decay: float | None = None  # [-]
     warm_start: str | None = None
     feedback: bool | None = None
+    feedback_scaling: bool | None = None
     sim_dt: float = 0.002  # [s]
     tail_nodes: int | None = None
     tail_factor: int | None = None
@@ -148,6 +152,10 @@ class MpcSettings:
             value = getattr(self, name)
             if not (isinstance(value, int) and value >= 1):
                 raise ParameterError(name, value, "an integer >= 1")
+        for name in ("warm_regularization", "feedback", "feedback_scaling"):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, bool):
+                raise ParameterError(name, value, "True, False or None")
         if self.warm_start is not None and self.warm_start not in WARM_STARTS:
             raise UnknownNameError("warm_start", self.warm_start, WARM_STARTS)
         if self.max_iterations is not None and not (
@@ -185,12 +193,12 @@ class MpcSettings:
         twice as long). PMPC keeps the warm regularisation whole (no
         ``regularization_decay`` given): its solves follow a plan, the decay changed no fall
         of experiment 1's PMPC grid and made a path fall (:data:`REGULARIZATION_DECAY`).
-        Plain MPC on a setpoint holds each solve's torque until the next (no ``feedback``
-        given): after a far step the gains, applied while another joint sits at its torque
-        limit, accelerate a light joint (J3) to tens of rad/s within one control period;
-        with them one run of experiment 1's MPC grid fell where the baseline balances
-        (standard H 10 f = 4, (y, 0.15, -1)), without them none, at the same median error
-        (benchmarks/results/ablations/exp1_mpc_feedback). Paths and PMPC keep them.
+        Plain MPC on a setpoint scales its feedback correction at the torque limits (no
+        ``feedback_scaling`` given): after a far step the gains, clipped at J1's limit while
+        the other joints got their whole correction, drove the light J3 to tens of rad/s
+        within one control period, and one run of experiment 1's MPC grid fell where the
+        baseline balances (standard H 10 f = 4, (y, 0.15, -1);
+        benchmarks/results/ablations/exp1_mpc_feedback).
         """
         settings = self
         fast = self.strategy == "fast"
@@ -198,8 +206,8 @@ class MpcSettings:
             settings = replace(settings, tail_nodes=self.horizon // 2)
         if controller == "pmpc" and fast and self.regularization_decay is None:
             settings = replace(settings, regularization_decay=1.0)
-        if controller == "mpc" and not moving_path and fast and self.feedback is None:
-            settings = replace(settings, feedback=False)
+        if controller == "mpc" and not moving_path and fast and self.feedback_scaling is None:
+            settings = replace(settings, feedback_scaling=True)
         return settings
 
     @property
@@ -261,6 +269,11 @@ class MpcSettings:
     def use_feedback(self) -> bool:
         """Whether feedback gains are applied between solves."""
         return self.feedback if self.feedback is not None else self.strategy == "fast"
+
+    @property
+    def use_feedback_scaling(self) -> bool:
+        """Whether the feedback correction is scaled (not clipped) at the torque limits."""
+        return self.use_feedback and bool(self.feedback_scaling)
 
     @property
     def problem_settings(self) -> ProblemSettings:
@@ -369,6 +382,7 @@ class MpcController:
         self._warm_reg = settings.use_warm_regularization
         self._reg_decay = settings.reg_decay
         self._rollout = settings.warm_start_mode == "rollout"
+        self._scale_feedback = settings.use_feedback_scaling
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
 
@@ -455,6 +469,22 @@ class MpcController:
                 self._x_nominal[j] = x + (j / f) * (x_next - x)
         return done
 
+    def _scale_correction(self, u: np.ndarray) -> None:
+        """Scale ``u``'s feedback correction (about the feedforward) into the torque limits.
+
+        The largest share of the correction, the same for every joint, that keeps each joint
+        within its limit: the correction keeps its direction where clipping one joint alone
+        would leave the others their whole share.
+        """
+        ff, lim = self._u0[:N_ARM], self._limits
+        arm = u[:N_ARM]
+        over = np.abs(arm) > lim
+        if not over.any():
+            return
+        fb = arm - ff
+        room = (np.copysign(lim, fb) - ff)[over] / fb[over]  # fb != 0 where over: ff is inside
+        arm[:] = ff + max(0.0, min(1.0, float(room.min()))) * fb
+
     # -- public API -------------------------------------------------------------------------
     def reset(self, x0: np.ndarray) -> None:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
@@ -485,6 +515,8 @@ class MpcController:
             self._u[:] = self._u0[:N_ARM]
         elif self.settings.use_feedback:
             u = self._u0 - self._gain @ (x - self._x_nominal[j])
+            if self._scale_feedback:
+                self._scale_correction(u)
             self._u[:] = u[:N_ARM]
         self._step += 1
         np.clip(self._u, -self._limits, self._limits, out=self._u)
