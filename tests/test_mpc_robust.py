@@ -121,6 +121,11 @@ def test_plain_mpc_on_a_setpoint_holds_each_solves_torque():
     assert fast.for_run("mpc", True).use_feedback and fast.for_run("pmpc", False).use_feedback
     assert MpcSettings(feedback=True).for_run("mpc", False).use_feedback  # given wins
     assert not MpcSettings(strategy="baseline").for_run("pmpc", True).use_feedback
+    assert not fast.use_feedback_scaling
+    assert not MpcSettings(feedback=False, feedback_scaling=True).use_feedback_scaling
+    for name in ("feedback", "feedback_scaling", "warm_regularization"):
+        with pytest.raises(ParameterError, match=name):
+            MpcSettings(**{name: "yes"})
     p = prepare(SetpointTask(), RunConfig(controller="mpc", mpc=fast, duration=0.05))
     c = p.controller
     x = np.concatenate([p.q0, np.zeros(6)])
@@ -131,12 +136,31 @@ def test_plain_mpc_on_a_setpoint_holds_each_solves_torque():
     np.testing.assert_array_equal(c.step(x1, 0.002), solved)
 
 
-def test_holding_the_torque_balances_a_far_setpoint_the_gains_drop():
-    # Standard configuration, H 10 f 4, 15 cm along -y: with the gains applied between solves,
-    # J1 at its limit, they drive J3 to 25 rad/s within 8 ms and the pendulum falls 0.13 s
-    # after the step (the one run of experiment 1 where fast fell and the baseline balanced).
+def test_the_scaled_correction_keeps_its_direction_within_the_limits():
+    p = prepare(SetpointTask(), RunConfig(controller="mpc", duration=0.05))
+    c = p.controller
+    lim = c._limits
+    c._u0[:4] = 0.5 * lim
+    fb = np.array([1.0, -0.5, 0.25, 0.0]) * lim  # J1 would reach 1.5 x its limit
+    u = np.concatenate([c._u0[:4] + fb, c._u0[4:]])
+    c._scale_correction(u)
+    np.testing.assert_allclose(u[:4], c._u0[:4] + 0.5 * fb)  # J1 just at its limit
+    assert u[0] == pytest.approx(lim[0]) and np.all(np.abs(u[:4]) <= lim + 1e-12)
+    inside = np.concatenate([c._u0[:4] + 0.1 * fb, c._u0[4:]])
+    kept = inside.copy()
+    c._scale_correction(inside)
+    np.testing.assert_array_equal(inside, kept)  # within the limits: untouched
+
+
+def test_holding_the_torque_balances_a_far_setpoint_the_clipped_gains_drop():
+    # Standard configuration, H 10 f 4, 15 cm along -y: with the correction clipped at J1's
+    # limit and the other joints given theirs whole, J3 reaches 25 rad/s within 8 ms and the
+    # pendulum falls 0.13 s after the step (the run of experiment 1 where fast fell and the
+    # baseline balanced). Held between solves, or scaled into the limits, it balances.
     task = SetpointTask("y", 0.15, -1)
-    runs = {fb: run(task, RunConfig(configuration="standard", controller="mpc", duration=0.5,
-                                    mpc=MpcSettings(horizon=10, factor=4, feedback=fb)))
-            for fb in (None, True)}  # fmt: skip
-    assert not runs[None].fell and runs[True].fell
+    variants = {"held": {}, "clipped": {"feedback": True},
+                "scaled": {"feedback": True, "feedback_scaling": True}}
+    fell = {name: run(task, RunConfig(configuration="standard", controller="mpc", duration=0.5,
+                                      mpc=MpcSettings(horizon=10, factor=4, **kw))).fell
+            for name, kw in variants.items()}  # fmt: skip
+    assert fell == {"held": False, "clipped": True, "scaled": False}

@@ -86,7 +86,8 @@ def test_rollout_balances_a_far_setpoint_the_shift_drops():
     task = SetpointTask("y", 0.15, -1)
     # (With the gains applied between solves, as plain MPC did on setpoints then.)
     configs = {w: RunConfig(configuration="standard", controller="mpc", duration=0.5,
-                            mpc=MpcSettings(horizon=10, factor=4, warm_start=w, feedback=True))
+                            mpc=MpcSettings(horizon=10, factor=4, warm_start=w,
+                                            feedback=True))
                for w in WARM_STARTS}  # fmt: skip
     shifted, rolled = run(task, configs["shift"]), run(task, configs["rollout"])
     assert shifted.fell and not rolled.fell

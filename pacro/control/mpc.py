@@ -101,11 +101,14 @@ class MpcSettings:
             another state, and measured worse on experiment 1 (:data:`WARM_STARTS`).
         warmup_iterations: Iterations of the first solve at reset (not counted as online time).
         feedback: Apply the solver's feedback gains at the simulation rate between solves
-            (``None``: on for fast, off for baseline).
+            (``None``: on for fast, off for baseline; off for plain MPC on a setpoint, see
+            :meth:`for_run`).
         feedback_scaling: With ``feedback``: where the correction would push a joint past
             its torque limit, scale the whole correction down (every joint alike) until that
-            joint just reaches it, instead of clipping that joint alone (``None``: on for
-            plain MPC on a setpoint, see :meth:`for_run`; off elsewhere, not measured there).
+            joint just reaches it, instead of clipping that joint alone (``None``: off). On
+            plain MPC's setpoints it balanced the run the clipped gains drop, but dropped
+            another where the baseline balances (standard H 5 f = 4, (x, 0.1, -1);
+            benchmarks/results/ablations/exp1_mpc_feedback_scaled).
         sim_dt: Simulation (MuJoCo) timestep [s].
         tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each instead of
             ``factor`` x sim_dt: a longer look-ahead for the same number of nodes (``None``:
@@ -193,12 +196,14 @@ class MpcSettings:
         twice as long). PMPC keeps the warm regularisation whole (no
         ``regularization_decay`` given): its solves follow a plan, the decay changed no fall
         of experiment 1's PMPC grid and made a path fall (:data:`REGULARIZATION_DECAY`).
-        Plain MPC on a setpoint scales its feedback correction at the torque limits (no
-        ``feedback_scaling`` given): after a far step the gains, clipped at J1's limit while
-        the other joints got their whole correction, drove the light J3 to tens of rad/s
-        within one control period, and one run of experiment 1's MPC grid fell where the
-        baseline balances (standard H 10 f = 4, (y, 0.15, -1);
-        benchmarks/results/ablations/exp1_mpc_feedback).
+        Plain MPC on a setpoint holds each solve's torque until the next (no ``feedback``
+        given): after a far step the gains, clipped at J1's limit while the other joints got
+        their whole correction, drove the light J3 to tens of rad/s within one control
+        period, and one run of experiment 1's MPC grid fell where the baseline balances
+        (standard H 10 f = 4, (y, 0.15, -1); benchmarks/results/ablations/exp1_mpc_feedback).
+        Held, no run falls where the baseline balances, at the same median error; scaling the
+        correction into the limits instead (``feedback_scaling``) dropped another run. Paths
+        and PMPC keep the gains.
         """
         settings = self
         fast = self.strategy == "fast"
@@ -206,8 +211,8 @@ class MpcSettings:
             settings = replace(settings, tail_nodes=self.horizon // 2)
         if controller == "pmpc" and fast and self.regularization_decay is None:
             settings = replace(settings, regularization_decay=1.0)
-        if controller == "mpc" and not moving_path and fast and self.feedback_scaling is None:
-            settings = replace(settings, feedback_scaling=True)
+        if controller == "mpc" and not moving_path and fast and self.feedback is None:
+            settings = replace(settings, feedback=False)
         return settings
 
     @property
