@@ -387,6 +387,7 @@ class MpcController:
         self._warm_reg = settings.use_warm_regularization
         self._reg_decay = settings.reg_decay
         self._rollout = settings.warm_start_mode == "rollout"
+        self._feedback = settings.use_feedback
         self._scale_feedback = settings.use_feedback_scaling
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
@@ -445,7 +446,6 @@ class MpcController:
         feasible = False
         if warm:  # shift the previous solution by one node
             us = self._us[1:] + [self._us[-1]]
-            xs = None
             if self._rollout:
                 xs = self.problem.rollout(us)
                 # A rollout that diverged (non-finite at its end) falls back to the shift.
@@ -466,7 +466,7 @@ class MpcController:
         # Each access to solver.xs/us/K converts the whole trajectory: read them once.
         self._xs, self._us = self.solver.xs, self.solver.us
         self._u0[:] = self._us[0]
-        if self.settings.use_feedback:
+        if self._feedback:
             self._gain[:] = self.solver.K[0]
             x_next = self._xs[1]
             f = self.settings.factor
@@ -518,7 +518,7 @@ class MpcController:
             self.stats.iterations.append(done)
             self.stats.costs.append(float(self.solver.cost))
             self._u[:] = self._u0[:N_ARM]
-        elif self.settings.use_feedback:
+        elif self._feedback:
             u = self._u0 - self._gain @ (x - self._x_nominal[j])
             if self._scale_feedback:
                 self._scale_correction(u)

@@ -6,6 +6,7 @@ The instrument of the robust-control issue: a strategy change is judged on every
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -93,10 +94,10 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
 
 def _probe_text(c: Comparison) -> str:
     every, missed = c.probe_ms
-    if every != every:  # NaN: records from before the probe
+    if math.isnan(every):  # records from before the probe
         return ""
     text = f"; host probe (exp of 1e5 numbers) {every:.3f} ms median over {c.name_a}'s runs"
-    return text + (f", {missed:.3f} ms over those with misses" if missed == missed else "")
+    return text + ("" if math.isnan(missed) else f", {missed:.3f} ms over those with misses")
 
 
 def comparison_markdown(c: Comparison, command: str = "") -> str:

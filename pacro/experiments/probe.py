@@ -14,7 +14,7 @@ def host_probe_ms(repeats: int = 30, size: int = PROBE_SIZE) -> float:
     """Median wall time of ``exp`` over a fixed array of ``size`` numbers on this core [ms].
 
     Solve times, and so deadline misses, depend on how fast the machine runs at that moment:
-    on a shared virtual machine the same run's solves took up to 1.3x as long an hour later.
+    on a shared virtual machine the same run's solves took up to 2x as long an hour later.
     The probe runs just before each sweep run, in its process and on its core, so a sweep can
     tell misses of a slow host from misses of a slow strategy (``pacro sweep compare``).
     A ufunc, not a matrix product: it is single-threaded whatever BLAS does (on a pinned
