@@ -53,18 +53,30 @@ def render(run_dir: Path, out_file: Path | None, fps: int, camera: str, size: st
               help="Studio's web viewer or its desktop window [default: web without a display].")
 @click.option("--port", type=click.IntRange(0, 65535), default=0,
               help="Web viewer port [default: a free one].")
+@click.option("--host", default=None, metavar="ADDR",
+              help="Interface the web viewer listens on [default: 127.0.0.1, this machine "
+                   "only]; 0.0.0.0 or :: opens it to the network.")
 @_handle_errors
-def view(target: str, configuration: str | None, web: bool | None, port: int) -> None:
+def view(target: str, configuration: str | None, web: bool | None, port: int,
+         host: str | None) -> None:  # fmt: skip
     """Replay a run folder, or show a model, in MuJoCo Studio (Ctrl-C quits).
 
     TARGET: a run folder (pacro run-* --out), standard, rotated, a configuration or an MJCF file.
     """
+    from .viz.view import LOOPBACK, check_host, is_loopback
     from .viz.view import view as run_view
+
+    address = check_host(host or LOOPBACK)
 
     def announce(url: str) -> None:
         click.echo(f"MuJoCo Studio web viewer: {url}  (Ctrl-C quits)", err=True)
+        if not is_loopback(address):
+            click.echo(f"warning: the viewer listens on {address} without authentication or "
+                       "encryption: anyone who can reach this port sees the model, the run "
+                       "and file paths", err=True)
 
     try:
-        run_view(target, configuration=configuration, web=web, port=port, on_url=announce)
+        run_view(target, configuration=configuration, web=web, port=port, host=address,
+                 on_url=announce)  # fmt: skip
     except KeyboardInterrupt:
         pass

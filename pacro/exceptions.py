@@ -215,3 +215,17 @@ class RenderError(PacroError):
         self.backend = backend
         self.problem = problem
         super().__init__(f"cannot render (MUJOCO_GL={backend}): {problem}")
+
+
+class ViewerBindError(InputError):
+    """The web viewer cannot be served on the interface asked for (loopback by default).
+
+    Attributes:
+        host: The address the viewer was to listen on.
+        problem: What went wrong.
+    """
+
+    def __init__(self, host: str, problem: str) -> None:
+        self.host = host
+        self.problem = problem
+        super().__init__(f"web viewer on {host}: {problem}")

@@ -129,14 +129,7 @@ def test_host_probe_times_a_fixed_workload():
 # -- Dask ---------------------------------------------------------------------------------------
 
 
-@pytest.fixture(scope="module")
-def cluster():
-    dask = pytest.importorskip("dask")
-    distributed = pytest.importorskip("distributed")
-    with dask.config.set({"distributed.scheduler.allowed-failures": 0}):
-        with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True,
-                                      host="127.0.0.1", dashboard_address=None) as c:  # fmt: skip
-            yield c
+# The ``cluster`` fixture (a 2-worker LocalCluster on loopback) lives in conftest.py.
 
 
 def test_dask_cluster_matches_local_results(tmp_path, cluster):

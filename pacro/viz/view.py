@@ -1,6 +1,7 @@
 """Replay a saved run, or show a model, in MuJoCo Studio.
 
-Studio's desktop viewer where a display exists, else its web viewer, served on 127.0.0.1.
+Studio's desktop viewer where a display exists, else its web viewer, served on loopback unless
+``host`` names another interface (:mod:`pacro.viz._studio_web`).
 """
 
 
@@ -15,7 +16,11 @@ import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import CONFIGURATIONS, MOUNTS, get_configuration, load_mujoco, preset_params
+from . import _studio_web
+from ._studio_web import LOOPBACK, check_host, is_loopback
 from .video import load_run, scene_model
+
+__all__ = ["LOOPBACK", "check_host", "is_loopback", "view"]
 
 
 def _source(target: str, configuration: str | None) -> tuple[mujoco.MjModel, np.ndarray, float]:
@@ -99,61 +104,66 @@ def _replay_plugin(frames: np.ndarray, period: float):
 
 
 def view(target: str, *, configuration: str | None = None, web: bool | None = None,
-         port: int = 0, on_url: Callable[[str], None] | None = None,
+         port: int = 0, host: str = LOOPBACK,
+         on_url: Callable[[str], None] | None = None,
          stop: threading.Event | None = None) -> None:  # fmt: skip
     """Open ``target`` (a run folder, a mount, a configuration or an MJCF file) in Studio.
 
-    Blocks until the viewer closes or ``stop`` is set. The web viewer is served on 127.0.0.1
-    only; its URL goes to ``on_url``.
+    Blocks until the viewer closes or ``stop`` is set. The web viewer listens on ``host`` only
+    (loopback by default; checked against the operating system's socket table) and its URL
+    goes to ``on_url``.
 
     Args:
         target: Run folder (replayed in a loop), ``standard``/``rotated``, a configuration
             name, or an MJCF file.
         configuration: Named configuration for a mount.
         web: Force the web viewer (default: when there is no display).
-        port: Web viewer port (0: the first free one from 8080).
+        port: Web viewer port (0: a free one).
+        host: IP address the web viewer listens on; anything but loopback lets other
+            machines connect to a server without authentication.
         on_url: Called with the web viewer's URL.
         stop: Set to close the viewer.
+
+    Raises:
+        ParameterError: ``host`` is not an IP address.
+        ViewerBindError: The viewer cannot be bound to ``host`` alone (nothing is served).
     """
     from mujoco.studio import viewer_protocol
-    from mujoco.studio.web import web_server
 
+    host = check_host(host)
     model, frames, period = _source(target, configuration)
     data = mujoco.MjData(model)
     data.qpos[:] = frames[0]
     mujoco.mj_forward(model, data)
     web = (not os.environ.get("DISPLAY")) if web is None else web
-    port = port or (_free_port() if web else 0)
-    config = viewer_protocol.ViewerConfig(title=f"pacro: {target}", gfx="web" if web else "",
-                                          http_port=port)  # fmt: skip
+    if web:
+        port = _free_port(host, port)
+    config = {"title": f"pacro: {target}", "gfx": "web" if web else "", "http_port": port}
     from mujoco.studio import sim_history
 
     plugins = [_replay_plugin(frames, period), sim_history.SimHistory()]
     if web:
-        from mujoco.studio import launch_web
-
-        bind = web_server.bind_public_socket
-        # Studio binds every interface ("::"); pacro serves this machine only.
-        web_server.bind_public_socket = lambda host, p=0: bind("127.0.0.1", p)
-        try:
-            handle = launch_web.launch(config, plugins=plugins)
-        finally:
-            web_server.bind_public_socket = bind
+        handle = _studio_web.launch(config, plugins, host)
     else:
         from mujoco.studio import launch_native
 
-        handle = launch_native.launch(config, plugins=plugins)
+        handle = launch_native.launch(viewer_protocol.ViewerConfig(**config), plugins=plugins)
     with handle:
         handle.set_model(model, data=data)
         if web and on_url is not None:
-            on_url(f"http://127.0.0.1:{port}/")
+            on_url(_studio_web.url(host, port))
         while handle.is_running() and not (stop and stop.is_set()):
             model, data = handle.sync()
 
 
-def _free_port() -> int:
+def _free_port(host: str, port: int = 0) -> int:
+    """``port`` if it is free on ``host`` (else a ParameterError), or a free one if 0."""
     import socket
 
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
-        sock.bind(("127.0.0.1", 0))
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as sock:
+        try:
+            sock.bind((host, port))
+        except OSError as e:
+            raise ParameterError("port", port, f"a free TCP port on {host} ({e.strerror})") from e
         return int(sock.getsockname()[1])
