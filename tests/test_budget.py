@@ -1,14 +1,17 @@
 """The fast strategy's deadline budget: the solve-time model and the iteration caps it sets."""
 
-from dataclasses import replace
-
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, run
-from pacro.control.mpc import MAX_FAST_ITERATIONS, REGULARIZATION_DECAY
+from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, resolve, run
+from pacro.control.strategy import MAX_FAST_ITERATIONS, REGULARIZATION_DECAY
 from pacro.exceptions import ParameterError
+
+
+def _solver(controller: str = "mpc", kind: str = "setpoint", **request):
+    """The solver settings the request resolves to."""
+    return resolve(MpcSettings(**request), controller, kind).mpc.solver
 
 COST = SolveCost(fixed_s=1e-4, first_per_node_s=4e-5, iteration_s=1e-5, iteration_per_node_s=4e-5)
 
@@ -46,7 +49,7 @@ def test_budget_grows_with_time_and_shrinks_with_nodes(horizon, seconds):
 
 
 def test_settings_budget_by_horizon_and_factor():
-    caps = {(h, f): MpcSettings(horizon=h, factor=f).iterations
+    caps = {(h, f): _solver(horizon=h, factor=f).max_iterations
             for h in (5, 10, 20) for f in (1, 2, 4)}  # fmt: skip
     for h in (5, 10, 20):
         assert caps[h, 1] <= caps[h, 2] <= caps[h, 4] <= MAX_FAST_ITERATIONS
@@ -54,10 +57,10 @@ def test_settings_budget_by_horizon_and_factor():
         assert caps[5, f] >= caps[10, f] >= caps[20, f] >= 1
     cheap = SolveCost(fixed_s=0.0, first_per_node_s=0.0, iteration_s=1e-9,
                       iteration_per_node_s=0.0)  # fmt: skip
-    assert MpcSettings(horizon=20, factor=1, solve_cost=cheap).iterations == MAX_FAST_ITERATIONS
-    assert MpcSettings(horizon=20, factor=1, deadline_budget=False).iterations == (
+    assert _solver(horizon=20, factor=1, solve_cost=cheap).max_iterations == MAX_FAST_ITERATIONS
+    assert _solver(horizon=20, factor=1, deadline_budget=False).max_iterations == (
         MAX_FAST_ITERATIONS)
-    assert MpcSettings(strategy="baseline", horizon=20, factor=1).iterations == 100
+    assert _solver(strategy="baseline", horizon=20, factor=1).max_iterations == 100
     with pytest.raises(ParameterError, match="solve_cost"):
         MpcSettings(solve_cost={"fixed_s": 0.0})
 
@@ -65,7 +68,7 @@ def test_settings_budget_by_horizon_and_factor():
 def test_controller_never_exceeds_the_budget():
     # H 20 at f 1 (2 ms): the model allows one iteration; a setpoint's first solves want more.
     mpc = MpcSettings(horizon=20, factor=1)
-    assert mpc.iterations == 1
+    assert _solver(horizon=20, factor=1).max_iterations == 1
     result = run(SetpointTask("x", 0.15, 1), RunConfig(controller="mpc", duration=0.1, mpc=mpc))
     assert result.metrics.iterations_mean == 1.0
     unbudgeted = MpcSettings(horizon=20, factor=1, deadline_budget=False)
@@ -80,24 +83,25 @@ def test_warm_regularization_makes_the_budget_balance_a_setpoint_step():
     # within 0.1 s; starting from the previous solve's regularisation they make progress.
     task = SetpointTask("y", 0.05, -1)
     mpc = MpcSettings(horizon=10, factor=1)
-    assert mpc.iterations == 3 and mpc.use_warm_regularization
+    solver = _solver(horizon=10, factor=1)
+    assert solver.max_iterations == 3 and solver.warm_regularization
     warm = run(task, RunConfig(configuration="human-like", controller="mpc", duration=0.3,
                                mpc=mpc))  # fmt: skip
     cold = run(task, RunConfig(configuration="human-like", controller="mpc", duration=0.3,
                                mpc=MpcSettings(horizon=10, factor=1,
                                                warm_regularization=False)))  # fmt: skip
     assert not warm.fell and cold.fell
-    assert not MpcSettings(strategy="baseline").use_warm_regularization
+    assert not _solver(strategy="baseline").warm_regularization
 
 
 
 def test_regularization_decay_needs_a_second_iteration():
-    assert MpcSettings(horizon=20, factor=1).iterations == 1
-    assert MpcSettings(horizon=20, factor=1).reg_decay == 1.0
-    assert MpcSettings(horizon=5, factor=4).reg_decay == REGULARIZATION_DECAY
-    assert MpcSettings(horizon=20, factor=1, regularization_decay=3).reg_decay == 3.0
-    assert MpcSettings(horizon=5, factor=4, regularization_decay=1).reg_decay == 1.0
-    assert MpcSettings(horizon=5, factor=4, strategy="baseline").reg_decay == 1.0
+    assert _solver(horizon=20, factor=1).max_iterations == 1
+    assert _solver(horizon=20, factor=1).regularization_decay == 1.0
+    assert _solver(horizon=5, factor=4).regularization_decay == REGULARIZATION_DECAY
+    assert _solver(horizon=20, factor=1, regularization_decay=3).regularization_decay == 3.0
+    assert _solver(horizon=5, factor=4, regularization_decay=1).regularization_decay == 1.0
+    assert _solver(horizon=5, factor=4, strategy="baseline").regularization_decay == 1.0
 
 
 @pytest.mark.parametrize("value", [0.5, 0, float("nan"), float("inf"), "10", True])
@@ -122,8 +126,9 @@ def test_regularization_decay_balances_a_far_setpoint():
 
 
 def test_pmpc_keeps_the_warm_regularisation_whole():
-    mpc = MpcSettings(horizon=10, factor=4)
-    assert mpc.for_run("mpc", False).reg_decay == REGULARIZATION_DECAY
-    assert mpc.for_run("mpc", True).reg_decay == REGULARIZATION_DECAY
-    assert mpc.for_run("pmpc", False).reg_decay == 1.0
-    assert replace(mpc, regularization_decay=5).for_run("pmpc", True).reg_decay == 5.0
+    assert _solver("mpc", "setpoint", horizon=10).regularization_decay == REGULARIZATION_DECAY
+    assert _solver("mpc", "path", horizon=10).regularization_decay == REGULARIZATION_DECAY
+    assert _solver("pmpc", "setpoint", horizon=10).regularization_decay == 1.0
+    assert _solver("pmpc", "path", horizon=10, regularization_decay=5).regularization_decay == 5
+    # without warm regularisation there is nothing to decay
+    assert _solver(warm_regularization=False, regularization_decay=5).regularization_decay == 1

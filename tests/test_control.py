@@ -21,6 +21,7 @@ from pacro.control import (
     figure_eight,
     load_trajectory,
     pendulum_angle_deg,
+    resolve,
     run,
     save_run,
     setpoint,
@@ -28,7 +29,7 @@ from pacro.control import (
     tracking_errors,
 )
 from pacro.control.metrics import solve_metrics
-from pacro.control.mpc import MAX_FAST_ITERATIONS
+from pacro.control.strategy import MAX_FAST_ITERATIONS
 from pacro.exceptions import BarrierDomainError, ParameterError, TrajectoryFileError
 from pacro.models import load_pinocchio, preset_params
 
@@ -468,18 +469,22 @@ def test_mpc_settings_validation():
         MpcSettings(strategy="turbo")
     with pytest.raises(ParameterError, match="horizon"):
         MpcSettings(horizon=0)
-    assert MpcSettings(strategy="baseline").iterations == 100
-    assert MpcSettings(strategy="baseline").problem_settings.actuation == "full"
-    assert MpcSettings().node_factors == [4] * 20
-    assert MpcSettings(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
-    unbudgeted = MpcSettings(horizon=5, factor=1, deadline_budget=False)
-    assert unbudgeted.iterations == MAX_FAST_ITERATIONS
+
+    def solved(**request):
+        return resolve(MpcSettings(**request), "pmpc", "setpoint").mpc
+
+    assert solved(strategy="baseline").iterations == 100
+    assert solved(strategy="baseline").problem.actuation == "full"
+    assert solved().node_factors == [4] * 20
+    assert solved(tail_nodes=10).node_factors == [4] * 10 + [8] * 10
+    assert solved(horizon=5, factor=1, deadline_budget=False).iterations == MAX_FAST_ITERATIONS
     # The deadline budget: fewer iterations where the control period is shorter.
-    assert 1 <= MpcSettings(horizon=20, factor=1).iterations < MpcSettings().iterations
-    assert MpcSettings(max_iterations=50).iterations == 50  # an explicit cap wins
-    assert MpcSettings().problem_settings.actuation == "penalized"
-    assert MpcSettings().problem_settings.torque_margin == pytest.approx(0.1)
-    assert MpcSettings(strategy="baseline").problem_settings.torque_margin == 0.0
+    assert 1 <= solved(horizon=20, factor=1).iterations < solved().iterations
+    assert solved(max_iterations=50).iterations == 50  # an explicit cap wins
+    assert solved(max_iterations=50).solver.iterations_rule == "given"
+    assert solved().problem.actuation == "penalized"
+    assert solved().problem.torque_margin == pytest.approx(0.1)
+    assert solved(strategy="baseline").problem.torque_margin == 0.0
 
 
 def test_problems_are_single_threaded():
@@ -508,7 +513,8 @@ def test_penalized_hinge_inputs_stay_negligible():
         ProblemSettings(weights=CostWeights.tracking()),
     )
     target = circle(factory.tip_position(x0), duration=0.5)
-    controller = MpcController(factory, target, MpcSettings())
+    settings = resolve(MpcSettings(), "pmpc", "path").mpc
+    controller = MpcController(factory, target, settings)
     controller.reset(x0)
     us = np.asarray(controller.solver.us)
     assert us.shape == (20, 6)

@@ -83,7 +83,6 @@ def test_strategies_pick_their_weights():
 )  # fmt: skip
 def test_smooth_presets_follow_the_strategy_at_any_horizon(horizon, factor, strategy):
     mpc = MpcSettings(horizon=horizon, factor=factor, strategy=strategy)
-    assert mpc.smooth is (strategy == "fast")
     p = prepare(CircleTask(omega=1), RunConfig(controller="mpc", duration=0.05, mpc=mpc))
     expected = CostWeights.smooth_tracking() if strategy == "fast" else CostWeights.tracking()
     assert p.controller.factory.settings.weights == expected

@@ -4,13 +4,25 @@ from .actuation import ACTUATIONS, ActuationModelSelection
 from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
 from .budget import SolveCost
 from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
-from .mpc import STRATEGIES, MpcController, MpcSettings, SolveStats
+from .mpc import MpcController, SolveStats
 from .output import save_run
 from .plant import PUSH_BODIES, Disturbances, PlantSettings, Push, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings, upright_rotation
-from .run import CONTROLLERS, PreparedRun, RunConfig, RunResult, prepare, run
+from .replay import load_settings, settings_from, settings_record
+from .run import (
+    CONTROLLERS,
+    PreparedRun,
+    RunConfig,
+    RunResult,
+    RunSettings,
+    prepare,
+    resolve_run,
+    run,
+)
+from .settings import STRATEGIES, ControllerSettings, MpcSettings, SolverSettings
 from .simulation import FALL_ANGLE_DEG, SimulationRecord, pendulum_angle_deg, simulate
+from .strategy import BaselineStrategy, FastStrategy, Resolution, Strategy, get_strategy, resolve
 from .tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task
 from .trajectories import (
     Trajectory,
@@ -34,6 +46,19 @@ __all__ = [
     "STRATEGIES",
     "ActivationModelLogBarrier",
     "ActuationModelSelection",
+    "BaselineStrategy",
+    "ControllerSettings",
+    "FastStrategy",
+    "Resolution",
+    "RunSettings",
+    "SolverSettings",
+    "Strategy",
+    "get_strategy",
+    "load_settings",
+    "settings_from",
+    "settings_record",
+    "resolve",
+    "resolve_run",
     "CircleTask",
     "CostWeights",
     "FigureEightTask",

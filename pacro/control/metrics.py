@@ -30,8 +30,6 @@ class Metrics:
         deadline_misses: Solves slower than the control period.
         torque_rate_nm: Mean |tau[k+1] - tau[k]| per simulation step, per arm joint [N m].
         torque_saturation: Fraction of steps with the torque at its limit, per arm joint [-].
-        deadline_cuts: Solves the fast strategy's deadline guard stopped early (0 with the
-            guard off, the default).
     """
 
     position_error_m: float
@@ -48,7 +46,6 @@ class Metrics:
     deadline_misses: int
     torque_rate_nm: tuple[float, ...] = ()
     torque_saturation: tuple[float, ...] = ()
-    deadline_cuts: int = 0
 
 
 def tracking_errors(tip: np.ndarray, target: np.ndarray, angle_deg: np.ndarray, kind: str,

@@ -66,3 +66,33 @@ def save_run(result: RunResult, out_dir: str | Path, plots: bool = True) -> list
 
         written += plot_run(result, out)
     return written
+
+
+def format_summary(result: RunResult) -> str:
+    """The figures of a run as the aligned text table ``pacro run-*`` prints."""
+    m, st = result.metrics, result.settings
+    summary = result.summary()
+    window = "last 0.6 s" if result.task.kind == "setpoint" else "whole run"
+    rows = [
+        ("task", summary["task"] + " " + ", ".join(
+            f"{k}={v}" for k, v in summary["task_settings"].items())),
+        ("controller", f"{st.controller} ({st.strategy}), H={st.mpc.horizon}, "
+                       f"f={st.mpc.factor}, config={st.configuration}, preset={st.preset}"),
+        (f"position error ({window})", f"{m.position_error_m:.4g} m"),
+        (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"),
+        ("fell", f"{'YES: ' + result.reason if result.fell else 'no'}"),
+        ("solver time (online)", f"{m.solver_time_s:.3f} s over {m.solves} solves"),
+        ("per solve median / p95 / max", f"{m.solve_time_median_s * 1e3:.2f} / "
+         f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),
+        ("iterations per solve", f"{m.iterations_mean:.2f} (at most "
+                                 f"{st.mpc.solver.max_iterations})"),
+        ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),
+        ("real-time factor", f"{m.real_time_factor:.2f}"),
+        ("torque rate J1..J4", " / ".join(f"{v:.3g}" for v in m.torque_rate_nm)
+         + " N m per step (mean |delta tau|)"),
+        ("torque saturation J1..J4", " / ".join(f"{100 * v:.2g} %" for v in
+                                                m.torque_saturation) + " of steps"),
+        ("preplan time (offline)", f"{result.preplan_time_s:.3f} s"),
+    ]  # fmt: skip
+    width = max(len(r[0]) for r in rows)
+    return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)

@@ -136,10 +136,6 @@ class ProblemSettings:
         barrier_beta: Sharpness of the log barrier [-].
         barrier_delta: Relaxation slack of the log barrier [rad].
         limit_margin: The quadratic barrier starts this far inside the limits [rad].
-        torque_rate: Weight on the first node's arm torques about the torque applied at the
-            previous simulation step (move suppression: what the MPC sends changes smoothly,
-            the rest of the horizon stays free to plan the correction; 0: off)
-            [1/(N m)^2].
         torque_margin: Share of each torque limit that plans keep free: they are solved
             with bounds of (1 - margin) x limit, so the MPC has room to correct what the
             plan did not foresee; the actuators still get the full limit [-].
@@ -155,7 +151,6 @@ class ProblemSettings:
     barrier_beta: float = 10.0
     barrier_delta: float = 0.05  # [rad]
     limit_margin: float = 0.05  # [rad]
-    torque_rate: float = 0.0  # [1/(N m)^2]
     torque_margin: float = 0.0  # [-]
     weights: CostWeights = field(default_factory=CostWeights)
     threads: int = 1
@@ -167,8 +162,6 @@ class ProblemSettings:
             raise UnknownNameError("actuation", self.actuation, ACTUATIONS)
         if self.joint_barrier not in JOINT_BARRIERS:
             raise UnknownNameError("joint barrier", self.joint_barrier, JOINT_BARRIERS)
-        if not (is_finite(self.torque_rate) and self.torque_rate >= 0):
-            raise ParameterError("torque_rate", self.torque_rate, "a finite number >= 0")
         if not (is_finite(self.torque_margin) and 0 <= self.torque_margin < 1):
             raise ParameterError("torque_margin", self.torque_margin, "in [0, 1)")
         for name in ("barrier_beta", "barrier_delta", "limit_margin", "hinge_penalty"):
@@ -196,8 +189,6 @@ class NodeHandles:
         angle: Clipped angle-barrier activation of each running node (PMPC only), else empty.
         plan: Terminal state residual towards the preplanned state (PMPC with a
             ``terminal_plan`` weight), else ``None``.
-        rate: First node's control residual towards the last applied torque (with a
-            ``torque_rate`` weight), else ``None``.
         acceleration: Joint-acceleration residual of each running node (with an
             ``acceleration`` weight), else empty; references default to zero.
     """
@@ -205,7 +196,6 @@ class NodeHandles:
     tip: list = field(default_factory=list)
     angle: list = field(default_factory=list)
     plan: object = None
-    rate: object = None
     acceleration: list = field(default_factory=list)
 
 
@@ -326,17 +316,6 @@ class ProblemFactory:
                 )
         return costs, tip, angle if angle is not None else plan  # fmt: skip
 
-    def _add_rate_cost(self, node):
-        """Add the move-suppression cost to a running node; returns its residual."""
-        residual = crocoddyl.ResidualModelControl(self.state, self.u_ref)
-        weights = np.zeros(self.nu)
-        weights[:N_ARM] = 1.0  # the hinge inputs are held by their own penalty or bounds
-        cost = crocoddyl.CostModelResidual(
-            self.state, crocoddyl.ActivationModelWeightedQuad(weights), residual
-        )
-        node.differential.costs.addCost("torque_rate", cost, self.settings.torque_rate)
-        return residual
-
     def _add_acceleration_cost(self, costs):
         """Add the joint-acceleration cost to a running node's sum; returns its residual."""
         residual = crocoddyl.ResidualModelJointAcceleration(
@@ -381,8 +360,6 @@ class ProblemFactory:
         for node_dt in dts:
             node, tip, angle, acceleration = self._node(node_dt, False, with_angle_barrier,
                                                         velocity_penalty)  # fmt: skip
-            if not running and self.settings.torque_rate > 0:
-                handles.rate = self._add_rate_cost(node)
             running.append(node)
             handles.tip.append(tip)
             if angle is not None:

@@ -12,12 +12,14 @@ from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
-from .mpc import MpcController, MpcSettings
+from .mpc import MpcController
 from .plant import Disturbances, PlantSettings, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings
+from .settings import ControllerSettings, MpcSettings
 from .simulation import FALL_ANGLE_DEG, SimulationRecord, simulate
-from .tasks import SetpointTask, Task
+from .strategy import resolve
+from .tasks import Task, task_name
 
 log = logging.getLogger(__name__)
 
@@ -26,25 +28,17 @@ CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc")
 
 @dataclass(frozen=True)
 class RunConfig:
-    """Settings of one run.
+    """What a run asks for (the strategy resolves the rest: :func:`resolve_run`).
 
     Attributes:
         configuration: Named initial configuration (its mount selects the model).
         preset: Model preset (``"default"`` or ``"report"``).
         controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
-        mpc: Receding-horizon settings (horizon, factor, strategy, ...). Plain MPC on a path
-            with the fast strategy and no explicit tail gets a stretched horizon (it has no
-            plan to look ahead with).
-        preplan: Offline plan settings (PMPC only). ``None``: the report's choice for the
-            task (setpoints: velocity penalty 0.5, crop at step 1500; paths: neither).
-        weights: Cost weights; ``None``: those of ``mpc.problem`` if it is given, else
-            :meth:`CostWeights.setpoint` for plain MPC on a setpoint and
-            :meth:`CostWeights.tracking` otherwise (:meth:`CostWeights.smooth_tracking`
-            where :attr:`MpcSettings.smooth`).
-        preplan_weights: Cost weights of the offline plan; ``None``:
-            :meth:`CostWeights.setpoint` for setpoints (a gentle plan that the velocity
-            penalty smooths further), :meth:`CostWeights.tracking` for paths (their
-            ``smooth_`` versions where :attr:`MpcSettings.smooth`).
+        mpc: Receding-horizon request (horizon, factor, strategy, and any solver setting to
+            fix; ``None`` fields are the strategy's, :mod:`pacro.control.strategy`).
+        preplan: Offline plan settings (PMPC only; ``None``: the strategy's for the task).
+        weights: Online cost weights (``None``: the strategy's).
+        preplan_weights: Cost weights of the offline plan (``None``: the strategy's).
         duration: Simulated time [s] (a file task uses the file's duration).
         fall_angle_deg: Tilt that counts as a fall [deg].
         model: Model options (pendulum, torque limits, friction) of planner and plant alike.
@@ -83,7 +77,7 @@ class RunResult:
 
     Attributes:
         task: The task.
-        config: The settings.
+        settings: What ran, resolved.
         record: Everything recorded at each MuJoCo step.
         metrics: Errors and solver timings.
         preplan_time_s: Wall time of the offline FDDP plan [s] (0 for plain MPC).
@@ -95,7 +89,7 @@ class RunResult:
     """
 
     task: Task
-    config: RunConfig
+    settings: RunSettings
     record: SimulationRecord
     metrics: Metrics
     preplan_time_s: float
@@ -110,49 +104,94 @@ class RunResult:
         """The run completed without a fall."""
         return not self.fell
 
+    @property
+    def config(self) -> RunSettings:
+        """Alias of :attr:`settings`."""
+        return self.settings
+
     def summary(self) -> dict:
-        """The figures and every setting, JSON-ready."""
+        """The figures and the resolved settings, JSON-ready."""
         m = asdict(self.metrics)
         return {
-            "task": type(self.task).__name__.removesuffix("Task").lower(),
+            "task": task_name(self.task),
             "task_settings": {k: v for k, v in asdict(self.task).items() if k != "kind"},
             **m,
             "fell": self.fell,
             "reason": self.reason,
             "preplan_time_s": self.preplan_time_s,
-            "simulated_time_s": float(self.record.t.size * self.config.mpc.sim_dt),
+            "simulated_time_s": float(self.record.t.size * self.settings.mpc.sim_dt),
             "wall_time_s": self.wall_time_s,
-            "settings": asdict(self.config),
+            "settings": asdict(self.settings),
             "torque_limits": list(self.torque_limits),
         }
 
 
-def _weights(task: Task, config: RunConfig, smooth: bool) -> CostWeights:
-    if config.weights is not None:
-        return config.weights
-    if config.mpc.problem is not None:  # an explicit formulation brings its own weights
-        return config.mpc.problem.weights
-    if config.controller == "mpc" and isinstance(task, SetpointTask):
-        # An acceleration cost about zero slows plain MPC's approach to the setpoint: the
-        # median final error of experiment 1's cells grows up to 10x (it keeps no falls).
-        return CostWeights.setpoint()
-    return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
+@dataclass(frozen=True)
+class RunSettings:
+    """One run, resolved: every setting it ran with (``summary.json`` stores this).
+
+    Attributes:
+        configuration: Named initial configuration.
+        preset: Model preset.
+        controller: ``"pmpc"`` or ``"mpc"``.
+        strategy: The strategy that resolved the controller settings.
+        task_kind: ``"setpoint"`` or ``"path"``.
+        duration: Simulated time [s].
+        fall_angle_deg: Tilt that counts as a fall [deg].
+        model: Model options of planner and plant.
+        plant: How the simulated robot differs from the planner's model.
+        sensing: What the controller reads instead of MuJoCo's exact state.
+        disturbances: Actuation delay and pushes.
+        mpc: The online controller, fully explicit.
+        preplan: PMPC's plan settings (``None`` for plain MPC).
+        preplan_problem: PMPC's plan problem, weights included (``None`` for plain MPC).
+    """
+
+    configuration: str
+    preset: str
+    controller: str
+    strategy: str
+    task_kind: str
+    duration: float  # [s]
+    fall_angle_deg: float  # [deg]
+    model: ModelOptions
+    plant: PlantSettings
+    sensing: SensingSettings
+    disturbances: Disturbances
+    mpc: ControllerSettings
+    preplan: PreplanSettings | None
+    preplan_problem: ProblemSettings | None
+
+    def __post_init__(self) -> None:
+        RunConfig(configuration=self.configuration, preset=self.preset,
+                  controller=self.controller, duration=self.duration,
+                  fall_angle_deg=self.fall_angle_deg)  # fmt: skip  (validates those fields)
+        if (self.preplan is None) != (self.controller == "mpc"):
+            raise ParameterError("preplan", self.preplan, "settings for PMPC, None for MPC")
+        if (self.preplan_problem is None) != (self.preplan is None):
+            raise ParameterError("preplan_problem", self.preplan_problem,
+                                 "given exactly when preplan is")  # fmt: skip
 
 
-def _preplan_weights(task: Task, config: RunConfig, smooth: bool) -> CostWeights:
-    if config.preplan_weights is not None:
-        return config.preplan_weights
-    if isinstance(task, SetpointTask):
-        return CostWeights.smooth_setpoint() if smooth else CostWeights.setpoint()
-    return CostWeights.smooth_tracking() if smooth else CostWeights.tracking()
+def resolve_run(task: Task, config: RunConfig | None = None, sim_dt: float | None = None
+                ) -> RunSettings:  # fmt: skip
+    """Resolve a request for a task: the strategy decides every setting left open, once.
 
-
-def _preplan_settings(task: Task, config: RunConfig) -> PreplanSettings:
-    if config.preplan is not None:
-        return config.preplan
-    if isinstance(task, SetpointTask):
-        return PreplanSettings(node_dt=0.008)
-    return PreplanSettings(node_dt=0.008, velocity_penalty=0.0, crop_step=None)
+    Args:
+        task: The task (its kind selects the strategy's rules).
+        config: The request (default: the report's headline PMPC run).
+        sim_dt: The plant's timestep [s] (default: the request's ``mpc.sim_dt``).
+    """
+    config = config or RunConfig()
+    request = config.mpc
+    if sim_dt is not None and abs(request.sim_dt - sim_dt) > 1e-12:
+        request = replace(request, sim_dt=sim_dt)
+    r = resolve(request, config.controller, task.kind, config.weights, config.preplan,
+                config.preplan_weights)  # fmt: skip
+    return RunSettings(config.configuration, config.preset, config.controller, r.strategy,
+                       r.task_kind, config.duration, config.fall_angle_deg, config.model,
+                       config.plant, config.sensing, config.disturbances, r.mpc, r.preplan,
+                       r.preplan_problem)  # fmt: skip
 
 
 def arm_reach(pin_model) -> tuple[np.ndarray, float]:
@@ -201,7 +240,7 @@ class PreparedRun:
     """Everything a run builds before the closed loop: model, task, plan and controller.
 
     Attributes:
-        config: The settings, with the MPC settings actually used.
+        config: The resolved settings.
         params: The planner's model parameters.
         plant_params: The plant's (equal to ``params`` without a mismatch).
         pin_model: Planner model (Pinocchio).
@@ -212,7 +251,7 @@ class PreparedRun:
         plan: The offline plan (PMPC), else ``None``.
     """
 
-    config: RunConfig
+    config: RunSettings
     params: object
     plant_params: object
     pin_model: object
@@ -223,11 +262,18 @@ class PreparedRun:
     plan: Preplan | None
 
 
-def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> PreparedRun:
+def prepare(task: Task, config: RunConfig | RunSettings | None = None,
+            **model_overrides) -> PreparedRun:  # fmt: skip
     """Build models, target, plan (PMPC) and controller of a run, without running it.
 
     :func:`run` is ``prepare`` plus the closed loop in MuJoCo; other loops (the Gymnasium
     environment's MPC policy) use the same controller.
+
+    Args:
+        task: What the tip should do.
+        config: A request (resolved here, by its strategy) or resolved settings (used as
+            they are: a replay).
+        **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace.
     """
     config = config or RunConfig()
     conf = get_configuration(config.configuration)
@@ -235,42 +281,43 @@ def prepare(task: Task, config: RunConfig | None = None, **model_overrides) -> P
     plant_params = params if config.plant.same_model else config.plant.apply(params)
     pin_model, mj_model = load_pinocchio(params), load_mujoco(plant_params)
     sim_dt = float(mj_model.opt.timestep)
-    mpc_settings = config.mpc
-    if abs(mpc_settings.sim_dt - sim_dt) > 1e-12:
-        mpc_settings = replace(mpc_settings, sim_dt=sim_dt)
-    mpc_settings = mpc_settings.for_run(config.controller, not isinstance(task, SetpointTask))
+    if isinstance(config, RunConfig):
+        settings = resolve_run(task, config, sim_dt)
+    else:
+        settings = config
+        if settings.task_kind != task.kind:
+            raise ParameterError("task", task.kind, f"a {settings.task_kind} task, as the "
+                                 "settings were resolved for")  # fmt: skip
+        if abs(settings.mpc.sim_dt - sim_dt) > 1e-12:
+            raise ParameterError("mpc.sim_dt", settings.mpc.sim_dt,
+                                 f"the plant's timestep {sim_dt}")  # fmt: skip
+    mpc = settings.mpc
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
-    smooth = mpc_settings.smooth
-    problem = replace(mpc_settings.problem_settings, weights=_weights(task, config, smooth))
-    factory = ProblemFactory(pin_model, x0, np.array(params.torque_limits), problem)
-    target = task.build(factory.tip_position(x0), config.duration, sim_dt)
+    limits = np.array(params.torque_limits)
+    factory = ProblemFactory(pin_model, x0, limits, mpc.problem)
+    target = task.build(factory.tip_position(x0), settings.duration, sim_dt)
     check_reach(pin_model, target.t, target.p)
     plan, reference, profile, states = None, target, None, None
-    if config.controller == "pmpc":
-        plan_factory = ProblemFactory(
-            pin_model,
-            x0,
-            np.array(params.torque_limits),
-            ProblemSettings(weights=_preplan_weights(task, config, smooth),
-                            torque_margin=problem.torque_margin),
-        )
-        plan = preplan(plan_factory, target, _preplan_settings(task, config))
+    if settings.controller == "pmpc":
+        plan_factory = ProblemFactory(pin_model, x0, limits, settings.preplan_problem)
+        plan = preplan(plan_factory, target, settings.preplan)
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
         reference, profile, states = plan.tip, plan.rotation, plan.states
-    mpc_settings = replace(mpc_settings, problem=problem)
-    controller = MpcController(factory, reference, mpc_settings, angle_profile=profile,
+    controller = MpcController(factory, reference, mpc, angle_profile=profile,
                                state_plan=states)  # fmt: skip
-    return PreparedRun(replace(config, mpc=mpc_settings), params, plant_params, pin_model,
-                       mj_model, q0, target, controller, plan)  # fmt: skip
+    return PreparedRun(settings, params, plant_params, pin_model, mj_model, q0, target,
+                       controller, plan)  # fmt: skip
 
 
-def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunResult:
+def run(task: Task, config: RunConfig | RunSettings | None = None,
+        **model_overrides) -> RunResult:  # fmt: skip
     """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
 
     Args:
         task: What the tip should do.
-        config: Settings (default: the report's headline PMPC run).
+        config: A request (default: the report's headline PMPC run), or resolved settings
+            (from :func:`resolve_run`, ``--show-settings`` or a record) to run as they are.
         **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace (e.g.
             ``pendulum=PendulumParams(length=0.4)``).
 
@@ -289,8 +336,7 @@ def run(task: Task, config: RunConfig | None = None, **model_overrides) -> RunRe
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
     metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
-                      torque_saturation=saturation,
-                      deadline_cuts=controller.stats.cuts)  # fmt: skip
+                      torque_saturation=saturation)  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

@@ -131,3 +131,8 @@ class FileTask:
 
 
 Task = SetpointTask | CircleTask | SpiralTask | FigureEightTask | FileTask
+
+
+def task_name(task: Task) -> str:
+    """The name a summary stores for a task (``setpoint``, ``circle``, ``figureeight`` ...)."""
+    return type(task).__name__.removesuffix("Task").lower()

@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from .exceptions import InputError, PacroError
+from ..exceptions import InputError, PacroError
 
 EXIT_OK, EXIT_FAILED, EXIT_INPUT = 0, 1, 2
 

@@ -14,7 +14,7 @@ from typing import Any
 
 import click
 
-from ._cli_errors import _handle_errors
+from ._errors import _handle_errors
 
 
 def _split(value: str, option: str) -> list[str]:
@@ -68,8 +68,8 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
 
 def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the sweep commands."""
-    from .control import CONTROLLERS, STRATEGIES
-    from .models import CONFIGURATIONS, PRESETS
+    from ..control import CONTROLLERS, STRATEGIES
+    from ..models import CONFIGURATIONS, PRESETS
 
     opts = [
         click.option("--controller", "controllers", default=",".join(CONTROLLERS[::-1]),
@@ -103,8 +103,8 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
-    from .control import CONTROLLERS, STRATEGIES
-    from .models import CONFIGURATIONS, PRESETS
+    from ..control import CONTROLLERS, STRATEGIES
+    from ..models import CONFIGURATIONS, PRESETS
 
     return {
         "controllers": _choices(o["controllers"], "--controller", CONTROLLERS),
@@ -144,7 +144,7 @@ def _interrupt(signum: int, frame: Any) -> None:
 def _run(specs: list, o: dict[str, Any]) -> None:
     from tqdm import tqdm
 
-    from .experiments import (
+    from ..experiments import (
         DaskExecutor,
         LocalExecutor,
         ResultStore,
@@ -189,8 +189,8 @@ def _run(specs: list, o: dict[str, Any]) -> None:
 
 
 def _report(store) -> None:
-    from .experiments import write_report
-    from .viz import write_run_page
+    from ..experiments import write_report
+    from ..viz import write_run_page
 
     runs = store.root / "runs"
     for folder in sorted(runs.iterdir()) if runs.is_dir() else ():
@@ -216,7 +216,7 @@ def sweep() -> None:
 @_handle_errors
 def sweep_setpoints(tasks: tuple[str, ...], horizons: str, factors: str, **o: Any) -> None:
     """Setpoint grid (report experiment 1: 4 configurations x 18 tasks x H x f)."""
-    from .experiments import REPORT_SETPOINTS, setpoint_grid
+    from ..experiments import REPORT_SETPOINTS, setpoint_grid
 
     specs = setpoint_grid(
         tasks=_setpoints(tasks) if tasks else REPORT_SETPOINTS,
@@ -248,7 +248,7 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
                 height: float | None, horizons: str, factors: str,
                 **o: Any) -> None:  # fmt: skip
     """Path grid: circle, spiral and figure eight in several planes (report experiment 2)."""
-    from .experiments import PATH_SHAPES, PLANES, path_grid
+    from ..experiments import PATH_SHAPES, PLANES, path_grid
 
     revs = _numbers(revolutions, "--revolutions", int) if revolutions else None
     if revs and 0 in revs:
@@ -286,9 +286,9 @@ def sweep_robustness(strategies: str, duration: float, push_max: float, push_ite
     """Friction, pendulum mass/length errors, noise, delay, measurement rate/latency, pushes."""
     from tqdm import tqdm
 
-    from ._io import write_atomic
-    from .control import STRATEGIES
-    from .experiments import (
+    from .._io import write_atomic
+    from ..control import STRATEGIES
+    from ..experiments import (
         LocalExecutor,
         PushResult,
         ResultStore,
@@ -322,7 +322,7 @@ def sweep_robustness(strategies: str, duration: float, push_max: float, push_ite
     except KeyboardInterrupt:
         click.echo(f"interrupted: rerun the same command to resume ({store.root})", err=True)
         click.get_current_context().exit(130)
-    from .experiments.robustness import robustness_png
+    from ..experiments.robustness import robustness_png
 
     frame = store.load()
     tables = robustness_tables(frame, pushes)
@@ -340,7 +340,7 @@ def sweep_robustness(strategies: str, duration: float, push_max: float, push_ite
 @_handle_errors
 def sweep_claims(root: Path, out_file: Path | None) -> None:
     """Check the report's claims on every sweep folder below ROOT; write a Markdown page."""
-    from .experiments.claims import write_claims
+    from ..experiments.claims import write_claims
 
     click.echo(f"wrote {write_claims(root, out_file)}")
 
@@ -350,7 +350,7 @@ def sweep_claims(root: Path, out_file: Path | None) -> None:
 @_handle_errors
 def sweep_report(folder: Path) -> None:
     """Rebuild results.csv/.parquet, report.md and the heat maps of a results folder."""
-    from .experiments import ResultStore
+    from ..experiments import ResultStore
 
     _report(ResultStore(folder))
 
@@ -367,8 +367,8 @@ def sweep_compare(folder_a: Path, folder_b: Path, out_file: Path | None) -> None
 
     Runs are matched by their settings, all but the strategy; FOLDER_A is the candidate.
     """
-    from ._io import check_writable_file
-    from .experiments.compare import write_comparison
+    from .._io import check_writable_file
+    from ..experiments.compare import write_comparison
 
     out = out_file or folder_a / "comparison.md"
     check_writable_file(out)

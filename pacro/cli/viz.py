@@ -6,7 +6,7 @@ from pathlib import Path
 
 import click
 
-from ._cli_errors import _handle_errors
+from ._errors import _handle_errors
 
 
 def _size(value: str) -> tuple[int, int]:
@@ -31,8 +31,8 @@ def render(run_dir: Path, out_file: Path | None, fps: int, camera: str, size: st
     """Render a saved run (pacro run-* --out) to a video, offscreen."""
     import time
 
-    from ._gl import backend
-    from .viz import VideoSettings, load_run, render_run
+    from .._gl import backend
+    from ..viz import VideoSettings, load_run, render_run
 
     w, h = _size(size)
     settings = VideoSettings(fps=fps, camera=camera, width=w, height=h)
@@ -63,8 +63,8 @@ def view(target: str, configuration: str | None, web: bool | None, port: int,
 
     TARGET: a run folder (pacro run-* --out), standard, rotated, a configuration or an MJCF file.
     """
-    from .viz.view import LOOPBACK, check_host, is_loopback
-    from .viz.view import view as run_view
+    from ..viz.view import LOOPBACK, check_host, is_loopback
+    from ..viz.view import view as run_view
 
     address = check_host(host or LOOPBACK)
 

@@ -16,9 +16,34 @@ EXTRA_NAMES = (
 )  # fmt: skip
 
 
+EXTRA_FIELDS: dict[str, tuple[str, str]] = {
+    "pendulum_length": ("model", "pendulum_length"),
+    "pendulum_mass": ("model", "pendulum_mass"),
+    "pendulum_radius": ("model", "pendulum_radius"),
+    "torque_limits": ("model", "torque_limits"),
+    "friction": ("model", "friction"),
+    "plant_pendulum_mass": ("plant", "pendulum_mass"),
+    "plant_pendulum_length": ("plant", "pendulum_length"),
+    "plant_friction": ("plant", "friction"),
+    "plant_armature": ("plant", "armature"),
+    "torque_scale": ("plant", "torque_scale"),
+    "torque_bias": ("plant", "torque_bias"),
+    "joint_noise": ("sensing", "joint_noise"),
+    "encoder_resolution": ("sensing", "encoder_resolution"),
+    "velocity_filter": ("sensing", "velocity_filter_hz"),
+    "pendulum_rate": ("sensing", "pendulum_rate_hz"),
+    "pendulum_latency": ("sensing", "pendulum_latency_s"),
+    "seed": ("sensing", "seed"),
+    "delay_steps": ("disturbances", "delay_steps"),
+    "pushes": ("disturbances", "pushes"),
+}
+"""Each option of :func:`plant_options` -> (RunConfig field, field of that dataclass)."""
+assert set(EXTRA_FIELDS) == set(EXTRA_NAMES)
+
+
 def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Model options (planner and plant alike), plant mismatch, sensing, delay and pushes."""
-    from .models import FRICTIONS, TORQUE_LIMITS
+    from ..models import FRICTIONS, TORQUE_LIMITS
 
     opts = [
         click.option("--pendulum-length", type=_FLOAT, default=None, help="Pendulum length [m]."),
@@ -65,7 +90,7 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _push(value: str):
-    from .control import Push
+    from ..control import Push
 
     parts = [p.strip() for p in value.split(",")]
     if len(parts) not in (3, 4):
@@ -81,8 +106,8 @@ def _push(value: str):
 
 def run_extras(o: dict[str, Any]) -> dict[str, Any]:
     """The RunConfig fields from the options (validated by their dataclasses)."""
-    from .control import Disturbances, PlantSettings, SensingSettings
-    from .models import ModelOptions
+    from ..control import Disturbances, PlantSettings, SensingSettings
+    from ..models import ModelOptions
 
     return {
         "model": ModelOptions(o["pendulum_length"], o["pendulum_mass"], o["pendulum_radius"],

@@ -1,0 +1,40 @@
+"""The ``pacro`` command line: thin commands that parse, call the library, print and write.
+
+One module per command group: :mod:`.models` (build-models), :mod:`.validate`
+(validate-models), :mod:`.run` (run-*), :mod:`.sweep` (sweep ...), :mod:`.viz` (render,
+view) and :mod:`.benchmark` (benchmark ...).
+"""
+
+from __future__ import annotations
+
+import logging
+import sys
+
+import click
+
+from .benchmark import benchmark
+from .models import build_models
+from .run import run_circle, run_figure_eight, run_setpoint, run_spiral, run_trajectory
+from .sweep import sweep
+from .validate import validate_models
+from .viz import render, view
+
+__all__ = ["main"]
+
+
+@click.group(context_settings={"help_option_names": ["-h", "--help"]})
+@click.option("--verbose", "-v", is_flag=True, help="Log progress and show tracebacks.")
+@click.version_option(package_name="pacro")
+def main(verbose: bool) -> None:
+    """Pendulum acrobatics: a Barrett WAM balancing a spherical pendulum."""
+    logging.basicConfig(
+        level=logging.INFO if verbose else logging.WARNING, format="%(levelname)s %(message)s"
+    )
+
+
+for _command in (build_models, validate_models, run_setpoint, run_circle, run_spiral,
+                 run_figure_eight, run_trajectory, benchmark, sweep, render, view):  # fmt: skip
+    main.add_command(_command)
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

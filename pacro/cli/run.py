@@ -1,0 +1,270 @@
+"""``pacro run-*``: one closed-loop run (setpoint, circle, spiral, figure eight, file)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import click
+
+from ..models import PRESETS
+from ._errors import EXIT_FAILED, _handle_errors
+from ._run_options import plant_options, run_extras
+
+
+def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
+    """Options shared by the run commands."""
+    from ..control import CONTROLLERS, STRATEGIES
+    from ..models import CONFIGURATIONS
+
+    opts = [
+        click.option("--config", "configuration", type=click.Choice(list(CONFIGURATIONS)),
+                     default="rotated", show_default=True, help="Initial configuration."),
+        click.option("--preset", type=click.Choice(PRESETS), default="default",
+                     show_default=True, help="Model preset."),
+        click.option("--controller", type=click.Choice(CONTROLLERS), default="pmpc",
+                     show_default=True, help="pmpc: preplanned MPC; mpc: plain MPC."),
+        click.option("--horizon", type=click.IntRange(min=1), default=20, show_default=True,
+                     help="MPC nodes H."),
+        click.option("--factor", type=click.IntRange(min=1), default=4, show_default=True,
+                     help="Integration factor f (node dt = f x 2 ms)."),
+        click.option("--strategy", type=click.Choice(STRATEGIES), default="fast",
+                     show_default=True, help="fast: pacro's; baseline: the report's solving."),
+        click.option("--max-iterations", type=click.IntRange(min=1), default=None,
+                     help="Solver iterations per control step (default: the strategy's)."),
+        click.option("--deadline-budget/--no-deadline-budget", default=True,
+                     show_default=True,
+                     help="fast: cap each solve's iterations at what the solve-time model "
+                          "predicts fits in 75 %% of the control period (deterministic)."),
+        click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
+                     show_default=True, help="Simulated time [s]."),
+        click.option("--fall-angle", type=click.FloatRange(0, 180, min_open=True), default=45.0,
+                     show_default=True, help="Tilt [deg] that counts as a fall."),
+        click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
+                     help="Write summary.json, run.npz and PNG plots here."),
+        click.option("--no-plots", is_flag=True, help="With --out: skip the PNG plots."),
+        click.option("--video", is_flag=True, help="With --out: also render run.mp4."),
+        click.option("--show-settings", is_flag=True,
+                     help="Print the resolved settings (JSON) and exit without running."),
+        click.option("--settings", "settings_file", type=click.Path(path_type=Path),
+                     default=None, metavar="FILE",
+                     help="Run from a summary.json, a sweep record or --show-settings output; "
+                          "options given here override it."),
+    ]  # fmt: skip
+    for opt in reversed(opts):
+        func = opt(func)
+    return plant_options(func)
+
+
+# Options whose change makes the strategy resolve the run again.
+_RESOLVING = ("controller", "horizon", "factor", "strategy", "deadline_budget")
+_RUN_LEVEL = {"configuration": "configuration", "preset": "preset", "duration": "duration",
+              "fall_angle": "fall_angle_deg"}  # fmt: skip
+
+
+def _run_option_names() -> set[str]:
+    """Names of the options :func:`run_options` adds (the rest of a command's are its task's)."""
+    return {p.name for p in run_options(lambda **_: None).__click_params__}
+
+
+def _given(ctx: click.Context) -> set[str]:
+    """Names of the parameters given on the command line (or the environment)."""
+    from click.core import ParameterSource
+
+    return {p.name for p in ctx.command.params
+            if ctx.get_parameter_source(p.name) not in (ParameterSource.DEFAULT, None)}
+
+
+def _request(o: dict[str, Any], settings=None):
+    """The RunConfig the options ask for (on top of a file's settings, if given)."""
+    from ..control import MpcSettings, RunConfig
+
+    base = {} if settings is None else {
+        "configuration": settings.configuration, "preset": settings.preset,
+        "duration": settings.duration, "fall_angle_deg": settings.fall_angle_deg,
+        "model": settings.model, "plant": settings.plant, "sensing": settings.sensing,
+        "disturbances": settings.disturbances}  # fmt: skip
+    mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
+                      max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"])
+    return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
+                        "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
+                        **run_extras(o), **base}, controller=o["controller"], mpc=mpc)
+
+
+def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
+    """Task and settings of ``--settings FILE`` with the options given on top."""
+    from dataclasses import replace
+
+    from ..control import load_settings, resolve_run
+    from ..control.replay import with_fields
+    from ._run_options import EXTRA_FIELDS
+
+    file_task, settings = load_settings(o["settings_file"])
+    if not given & task_params:
+        if type(file_task) is not type(task):
+            raise click.UsageError(f"{o['settings_file']} holds a {file_task.kind} run of "
+                                   f"{type(file_task).__name__}; run it with its own command")
+        task = file_task
+    changes = {field: o[opt] for opt, field in _RUN_LEVEL.items() if opt in given}
+    new = run_extras(o)
+    for opt, (group, field) in EXTRA_FIELDS.items():
+        if opt in given:
+            current = changes.get(group, getattr(settings, group))
+            changes[group] = replace(current, **{field: getattr(new[group], field)})
+    settings = with_fields(settings, **changes)
+    if given & set(_RESOLVING) or task.kind != settings.task_kind:
+        # What the strategy decides depends on these: resolve again from the file's run.
+        mpc = settings.mpc
+        for opt, value in (("horizon", mpc.horizon), ("factor", mpc.factor),
+                           ("strategy", settings.strategy),
+                           ("controller", settings.controller)):  # fmt: skip
+            if opt not in given:
+                o[opt] = value
+        if "max_iterations" not in given:
+            o["max_iterations"] = None
+        return task, resolve_run(task, _request(o, settings))
+    if "max_iterations" in given:
+        solver = replace(settings.mpc.solver, max_iterations=o["max_iterations"],
+                         iterations_rule="given")  # fmt: skip
+        settings = replace(settings, mpc=replace(settings.mpc, solver=solver))
+    return task, settings
+
+
+def _execute(task, **o: Any) -> None:
+    import json
+
+    from .._io import check_writable_dir
+    from ..control import resolve_run, run, save_run, settings_record
+    from ..control.output import format_summary
+
+    ctx = click.get_current_context()
+    given = _given(ctx)
+    task_params = {p.name for p in ctx.command.params} - _run_option_names()
+    out_dir, video = o["out_dir"], o["video"]
+    if video and out_dir is None:
+        raise click.UsageError("--video needs --out DIR")
+    if o["settings_file"] is not None:
+        task, settings = _from_file(task, dict(o), given, task_params)
+    else:
+        settings = resolve_run(task, _request(o))
+    if o["show_settings"]:
+        click.echo(json.dumps(settings_record(task, settings), indent=2, default=float))
+        return
+    if out_dir is not None:
+        check_writable_dir(out_dir)
+    result = run(task, settings)
+    click.echo(format_summary(result))
+    if out_dir is not None:
+        from ..viz import render_run, write_run_page
+
+        for path in save_run(result, out_dir, plots=not o["no_plots"]):
+            click.echo(f"wrote {path}")
+        if video:
+            click.echo(f"wrote {render_run(out_dir)}")
+        click.echo(f"wrote {write_run_page(out_dir)}")
+    if result.fell:
+        ctx.exit(EXIT_FAILED)
+
+
+_RAMP = click.option("--ramp", "ramp_time", type=click.FloatRange(min=0), default=0.0,
+                     show_default=True, help="Smooth ramp-in time [s].")  # fmt: skip
+
+
+@click.command("run-setpoint")
+@click.option("--direction", type=click.Choice(["x", "y", "z"]), default="x", show_default=True)
+@click.option(
+    "--distance",
+    type=click.FloatRange(min=0),
+    default=0.1,
+    show_default=True,
+    help="Step length [m].",
+)
+@click.option("--orientation", type=click.Choice(["-1", "1"]), default="-1", show_default=True)
+@run_options
+@_handle_errors
+def run_setpoint(direction: str, distance: float, orientation: str, **opts: Any) -> None:
+    """Reach a setpoint relative to the initial tip while balancing (report experiment 1).
+
+    The defaults are the report's headline experiment: PMPC, rotated, (x, 0.1, -1), f=4, H=20.
+    """
+    from ..control import SetpointTask
+
+    _execute(SetpointTask(direction, distance, int(orientation)), **opts)
+
+
+@click.command("run-circle")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
+@click.option(
+    "--omega",
+    type=int,
+    default=4,
+    show_default=True,
+    help="Revolutions in the run; the sign sets the direction.",
+)
+@click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
+@_RAMP
+@run_options
+@_handle_errors
+def run_circle(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:
+    """Follow a circle through the initial tip (report experiment 2)."""
+    from ..control import CircleTask
+
+    _execute(CircleTask(radius, omega, plane, ramp_time), **opts)
+
+
+@click.command("run-spiral")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
+@click.option(
+    "--height", type=float, default=0.12, show_default=True, help="Peak height at half time [m]."
+)
+@click.option(
+    "--omega",
+    type=int,
+    default=2,
+    show_default=True,
+    help="Revolutions in the run; the sign sets the direction.",
+)
+@click.option("--plane", type=click.Choice(["xy", "xz", "yz"]), default="xy", show_default=True)
+@_RAMP
+@run_options
+@_handle_errors
+def run_spiral(
+    radius: float, height: float, omega: int, plane: str, ramp_time: float, **opts: Any
+) -> None:
+    """Follow a spiral through the initial tip (report experiment 2)."""
+    from ..control import SpiralTask
+
+    _execute(SpiralTask(radius, height, omega, plane, ramp_time), **opts)
+
+
+@click.command("run-figure-eight")
+@click.option("--radius", type=float, default=0.1, show_default=True, help="Half width [m].")
+@click.option("--omega", type=int, default=2, show_default=True, help="Loops in the run.")
+@click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
+@_RAMP
+@run_options
+@_handle_errors
+def run_figure_eight(radius: float, omega: int, plane: str, ramp_time: float, **opts: Any) -> None:
+    """Follow a figure eight through the initial tip."""
+    from ..control import FigureEightTask
+
+    _execute(FigureEightTask(radius, omega, plane, ramp_time), **opts)
+
+
+@click.command("run-trajectory")
+@click.argument("file", type=click.Path(path_type=Path))
+@click.option(
+    "--relative",
+    is_flag=True,
+    help="Positions are offsets from the initial tip (default: world positions).",
+)
+@run_options
+@_handle_errors
+def run_trajectory(file: Path, relative: bool, **opts: Any) -> None:
+    """Follow a user trajectory: a CSV (header allowed) or NPY file of t, x, y, z rows."""
+    from ..control import FileTask
+    from ..control.trajectories import load_trajectory
+
+    load_trajectory(file)  # validate the file before any planning
+    _execute(FileTask(str(file), relative), **opts)

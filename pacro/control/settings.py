@@ -1,0 +1,237 @@
+"""What a run asks for (:class:`MpcSettings`) and what it runs with (:class:`ControllerSettings`).
+
+:class:`MpcSettings` is the request: horizon, factor, strategy, and any setting the user wants
+to fix; a field left ``None`` is the strategy's to choose. :mod:`pacro.control.strategy`
+resolves a request, once per run, into a :class:`ControllerSettings`, where every field is
+explicit. The builders (problem factory, preplanner, controller) receive only the resolved
+settings and never consult the strategy.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError, UnknownNameError
+from .budget import SolveCost
+from .problem import ProblemSettings
+
+STRATEGIES: tuple[str, ...] = ("fast", "baseline")
+"""Names of the strategies (:mod:`pacro.control.strategy` says what each does)."""
+
+
+def _positive_int(name: str, value: object, allow_none: bool = False) -> None:
+    if value is None and allow_none:
+        return
+    if not (isinstance(value, int) and not isinstance(value, bool) and value >= 1):
+        raise ParameterError(name, value, "an integer >= 1" + (", or None" if allow_none else ""))
+
+
+def _optional_bool(name: str, value: object) -> None:
+    if value is not None and not isinstance(value, bool):
+        raise ParameterError(name, value, "True, False or None")
+
+
+@dataclass(frozen=True)
+class MpcSettings:
+    """The receding-horizon request: what the user fixes; ``None`` leaves it to the strategy.
+
+    Attributes:
+        horizon: Number of nodes H.
+        factor: Integration factor f: node dt = f x sim_dt; one solve every f simulation steps.
+        strategy: One of :data:`STRATEGIES`.
+        max_iterations: BoxFDDP iterations per online solve (``None``: the strategy's cap).
+        deadline_share: Fast: share of the control period (f x sim_dt) the iteration cap is
+            sized to [-].
+        deadline_budget: Fast: size the iteration cap with ``solve_cost`` to fit in
+            ``deadline_share`` of the control period (off: the fast cap, 20).
+        solve_cost: Worst-case solve-time model the cap is sized with.
+        warm_regularization: Start each solve at the regularisation the previous one ended with.
+        regularization_decay: Divide that regularisation by this between solves [-] (>= 1).
+        warmup_iterations: Iterations of the first solve at reset (not online time).
+        feedback: Apply the solver's feedback gains between solves.
+        sim_dt: Simulation (MuJoCo) timestep [s] (a run takes its plant's).
+        tail_nodes: The last ``tail_nodes`` nodes last ``tail_factor`` x sim_dt each.
+        tail_factor: Integration factor of the tail nodes.
+        stop_threshold: Crocoddyl's stopping threshold ``th_stop`` [-].
+        line_search: Step lengths the line search tries [-].
+        angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
+        angle_margin: PMPC: added to the bound [rad].
+        problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
+            weights unless the run gives weights too).
+    """
+
+    horizon: int = 20
+    factor: int = 4
+    strategy: str = "fast"
+    max_iterations: int | None = None
+    deadline_share: float = 0.75  # [-]
+    deadline_budget: bool = True
+    solve_cost: SolveCost = field(default_factory=SolveCost)
+    warm_regularization: bool | None = None
+    regularization_decay: float | None = None  # [-]
+    warmup_iterations: int = 100
+    feedback: bool | None = None
+    sim_dt: float = 0.002  # [s]
+    tail_nodes: int | None = None
+    tail_factor: int | None = None
+    stop_threshold: float | None = None  # [-]
+    line_search: tuple[float, ...] | None = None  # [-]
+    angle_beta: float = 1.0  # [-]
+    angle_margin: float = 0.002  # [rad]
+    problem: ProblemSettings | None = None
+
+    def __post_init__(self) -> None:
+        if self.strategy not in STRATEGIES:
+            raise UnknownNameError("strategy", self.strategy, STRATEGIES)
+        for name in ("horizon", "factor", "warmup_iterations"):
+            _positive_int(name, getattr(self, name))
+        _positive_int("max_iterations", self.max_iterations, allow_none=True)
+        _positive_int("tail_factor", self.tail_factor, allow_none=True)
+        for name in ("warm_regularization", "feedback"):
+            _optional_bool(name, getattr(self, name))
+        if not isinstance(self.deadline_budget, bool):
+            raise ParameterError("deadline_budget", self.deadline_budget, "True or False")
+        if self.tail_nodes is not None and not (
+            isinstance(self.tail_nodes, int) and 0 <= self.tail_nodes < self.horizon
+        ):
+            raise ParameterError("tail_nodes", self.tail_nodes, f"in [0, {self.horizon - 1}]")
+        if not isinstance(self.solve_cost, SolveCost):
+            raise ParameterError("solve_cost", self.solve_cost, "a SolveCost")
+        if not (is_finite(self.deadline_share) and 0 < self.deadline_share <= 1):
+            raise ParameterError("deadline_share", self.deadline_share, "in (0, 1]")
+        decay = self.regularization_decay
+        if decay is not None and not (is_finite(decay) and decay >= 1):
+            raise ParameterError("regularization_decay", decay, "a finite number >= 1")
+        th = self.stop_threshold
+        if th is not None and not (is_finite(th) and th > 0):
+            raise ParameterError("stop_threshold", th, "a finite number > 0")
+        if self.line_search is not None:
+            _check_line_search(self.line_search)
+        for name in ("sim_dt", "angle_beta"):
+            value = getattr(self, name)
+            if not (is_finite(value) and value > 0):
+                raise ParameterError(name, value, "a finite number > 0")
+        if not (is_finite(self.angle_margin) and self.angle_margin >= 0):
+            raise ParameterError("angle_margin", self.angle_margin, "a finite number >= 0 [rad]")
+        if self.problem is not None and not isinstance(self.problem, ProblemSettings):
+            raise ParameterError("problem", self.problem, "a ProblemSettings or None")
+
+    @property
+    def node_dt(self) -> float:
+        """Duration of the first node(s) [s]."""
+        return self.factor * self.sim_dt
+
+
+def _check_line_search(alphas: tuple[float, ...]) -> None:
+    if not (isinstance(alphas, tuple) and alphas
+            and all(is_finite(a) and 0 < a <= 1 for a in alphas)):  # fmt: skip
+        raise ParameterError("line_search", alphas, "a non-empty tuple of step lengths in (0, 1]")
+
+
+@dataclass(frozen=True)
+class SolverSettings:
+    """How each online solve runs, resolved: no field is left to a default.
+
+    Attributes:
+        max_iterations: BoxFDDP iterations per online solve (a warm-started solve stops
+            earlier once within ``stop_threshold`` of a stationary point) [-].
+        iterations_rule: Why the cap is what it is (the rule and its inputs).
+        stop_threshold: Crocoddyl's ``th_stop`` [-].
+        warm_regularization: Each solve starts at the regularisation the previous one ended
+            with (else at Crocoddyl's minimum).
+        regularization_decay: That regularisation divided by this between solves [-].
+        warmup_iterations: Iterations of the first solve at reset [-].
+        line_search: Step lengths the line search tries, in order [-].
+    """
+
+    max_iterations: int
+    iterations_rule: str
+    stop_threshold: float  # [-]
+    warm_regularization: bool
+    regularization_decay: float  # [-]
+    warmup_iterations: int
+    line_search: tuple[float, ...]  # [-]
+
+    def __post_init__(self) -> None:
+        _positive_int("solver.max_iterations", self.max_iterations)
+        _positive_int("solver.warmup_iterations", self.warmup_iterations)
+        if not (is_finite(self.stop_threshold) and self.stop_threshold > 0):
+            raise ParameterError("solver.stop_threshold", self.stop_threshold, "> 0")
+        if not isinstance(self.warm_regularization, bool):
+            raise ParameterError("solver.warm_regularization", self.warm_regularization,
+                                 "True or False")  # fmt: skip
+        if not (is_finite(self.regularization_decay) and self.regularization_decay >= 1):
+            raise ParameterError("solver.regularization_decay", self.regularization_decay,
+                                 "a finite number >= 1")  # fmt: skip
+        _check_line_search(self.line_search)
+
+
+@dataclass(frozen=True)
+class ControllerSettings:
+    """One controller of one run, resolved: what :class:`~pacro.control.MpcController` builds.
+
+    Attributes:
+        horizon: Number of nodes H.
+        factor: Integration factor f of the first ``horizon - tail_nodes`` nodes.
+        sim_dt: Simulation timestep [s].
+        tail_nodes: Nodes at the end of the horizon that last ``tail_factor`` x sim_dt.
+        tail_factor: Integration factor of the tail nodes.
+        feedback: Feedback gains applied at the simulation rate between solves (else each
+            solve's torque is held until the next).
+        angle_beta: PMPC: scale of the preplanned angle profile bounding the tilt [-].
+        angle_margin: PMPC: added to that bound [rad].
+        solver: How each solve runs.
+        problem: The online problem's formulation, its cost weights included.
+    """
+
+    horizon: int
+    factor: int
+    sim_dt: float  # [s]
+    tail_nodes: int
+    tail_factor: int
+    feedback: bool
+    angle_beta: float  # [-]
+    angle_margin: float  # [rad]
+    solver: SolverSettings
+    problem: ProblemSettings
+
+    def __post_init__(self) -> None:
+        _positive_int("horizon", self.horizon)
+        _positive_int("factor", self.factor)
+        _positive_int("tail_factor", self.tail_factor)
+        if not (isinstance(self.tail_nodes, int) and 0 <= self.tail_nodes < self.horizon):
+            raise ParameterError("tail_nodes", self.tail_nodes, f"in [0, {self.horizon - 1}]")
+        if not isinstance(self.feedback, bool):
+            raise ParameterError("feedback", self.feedback, "True or False")
+        if not (is_finite(self.sim_dt) and self.sim_dt > 0):
+            raise ParameterError("sim_dt", self.sim_dt, "a finite number > 0 [s]")
+        if not (is_finite(self.angle_beta) and self.angle_beta > 0):
+            raise ParameterError("angle_beta", self.angle_beta, "a finite number > 0")
+        if not (is_finite(self.angle_margin) and self.angle_margin >= 0):
+            raise ParameterError("angle_margin", self.angle_margin, "a finite number >= 0")
+        if not isinstance(self.solver, SolverSettings):
+            raise ParameterError("solver", self.solver, "a SolverSettings")
+        if not isinstance(self.problem, ProblemSettings):
+            raise ParameterError("problem", self.problem, "a ProblemSettings")
+
+    @property
+    def node_dt(self) -> float:
+        """Duration of the first node(s) [s]."""
+        return self.factor * self.sim_dt
+
+    @property
+    def node_factors(self) -> list[int]:
+        """Duration of each node in simulation steps."""
+        n = self.horizon - self.tail_nodes
+        return [self.factor] * n + [self.tail_factor] * self.tail_nodes
+
+    @property
+    def lookahead(self) -> float:
+        """Time covered by the horizon [s]."""
+        return sum(self.node_factors) * self.sim_dt
+
+    @property
+    def iterations(self) -> int:
+        """Iteration cap per online solve."""
+        return self.solver.max_iterations
