@@ -19,10 +19,10 @@ import numpy as np
 from _record import record
 from scipy.optimize import linprog
 
-from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost
-from pacro.control.mpc import MAX_FAST_ITERATIONS
+from pacro.control import MpcSettings, RunConfig, SetpointTask, SolveCost, resolve
 from pacro.control.run import prepare
 from pacro.control.simulation import simulate
+from pacro.control.strategy import MAX_FAST_ITERATIONS
 
 # (configuration, controller, horizon, factor, setpoint): runs with many multi-iteration solves.
 CASES = [
@@ -76,8 +76,8 @@ def main() -> None:
     default = SolveCost()
     budgets = ["| H | f = 1 | f = 2 | f = 4 |", "|---|---|---|---|"]
     for horizon in (5, 10, 20):
-        caps = [MpcSettings(horizon=horizon, factor=f, solve_cost=cost).iterations
-                for f in (1, 2, 4)]  # fmt: skip
+        caps = [resolve(MpcSettings(horizon=horizon, factor=f, solve_cost=cost), "mpc",
+                        "setpoint").mpc.iterations for f in (1, 2, 4)]  # fmt: skip
         budgets.append(f"| {horizon} | " + " | ".join(str(c) for c in caps) + " |")
     md = (f"Fitted: `{cost}`\n\nIn pacro (`SolveCost()`): `{default}`\n\n"
           "Per (horizon, iterations) group of online solves (deadline budget off, pinned to "

@@ -338,7 +338,8 @@ class ProblemFactory:
         return node, tip, angle, acceleration
 
     def build(self, n_nodes: int, dt: float | list[float], *, with_angle_barrier: bool = False,
-              velocity_penalty: float = 0.0):  # fmt: skip
+              velocity_penalty: float = 0.0,
+              ) -> tuple[crocoddyl.ShootingProblem, NodeHandles]:  # fmt: skip
         """A shooting problem of ``n_nodes`` running nodes and a terminal node.
 
         Args:

@@ -263,7 +263,7 @@ class PreparedRun:
 
 
 def prepare(task: Task, config: RunConfig | RunSettings | None = None,
-            **model_overrides) -> PreparedRun:  # fmt: skip
+            **model_overrides: object) -> PreparedRun:  # fmt: skip
     """Build models, target, plan (PMPC) and controller of a run, without running it.
 
     :func:`run` is ``prepare`` plus the closed loop in MuJoCo; other loops (the Gymnasium
@@ -311,7 +311,7 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
 
 
 def run(task: Task, config: RunConfig | RunSettings | None = None,
-        **model_overrides) -> RunResult:  # fmt: skip
+        **model_overrides: object) -> RunResult:  # fmt: skip
     """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
 
     Args:

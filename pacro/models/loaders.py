@@ -6,12 +6,16 @@ import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from .._io import write_atomic
 from ..exceptions import ModelFileError
 from .configurations import configurations_for
 from .mjcf import MjcfOptions, to_mjcf, to_scene_mjcf
 from .urdf import to_urdf
+
+if TYPE_CHECKING:  # imported where used: loading the model package stays light
+    import pinocchio
 from .wam import WamParams, build_wam
 
 
@@ -99,7 +103,7 @@ def _urdf_armature(text: str, source: str) -> dict[str, float]:
     return arm
 
 
-def load_pinocchio_urdf(urdf: str | os.PathLike, *, is_text: bool = False):
+def load_pinocchio_urdf(urdf: str | os.PathLike, *, is_text: bool = False) -> pinocchio.Model:
     """Build a Pinocchio model from a URDF file or text.
 
     Applies pacro's ``armature`` attribute of ``<dynamics>`` (URDF has no armature field).

@@ -216,7 +216,8 @@ class WamParams:
 PRESETS: tuple[str, ...] = ("default", "report")
 
 
-def preset_params(preset: str = "default", mount: str = "standard", **overrides) -> WamParams:
+def preset_params(preset: str = "default", mount: str = "standard",
+                  **overrides: object) -> WamParams:  # fmt: skip
     """Parameters of a named preset.
 
     Args:

@@ -1,6 +1,7 @@
 """Balance against real time on one run: the fast strategy with iteration caps 1..20.
 
-Run: python benchmarks/cap_scan.py [CONFIGURATION CONTROLLER H F DIRECTION DISTANCE ORIENTATION]
+Run: python benchmarks/ablations/cap_scan.py
+[CONFIGURATION CONTROLLER H F DIRECTION DISTANCE ORIENTATION]
 Default: the one run of experiment 1's MPC grid where the fast strategy falls and the baseline
 balances (standard, plain MPC, H 10, f = 4, setpoint (y, 0.15, -1)). Each cap runs the whole
 task (deadline budget replaced by the cap; everything else the default fast strategy) in its
@@ -14,11 +15,13 @@ from __future__ import annotations
 import os
 import sys
 from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
-from _record import record
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # benchmarks/_record.py
+from _record import record  # noqa: E402
 
 from pacro.control import MpcSettings, RunConfig, SetpointTask, run
-from pacro.control.mpc import MAX_FAST_ITERATIONS
+from pacro.control.strategy import MAX_FAST_ITERATIONS
 from pacro.exceptions import PacroError
 
 DEFAULT = ("standard", "mpc", 10, 4, "y", 0.15, -1)
@@ -37,7 +40,7 @@ def _run(job: tuple) -> dict:
     result = run(SetpointTask(direction, distance, orientation),
                  RunConfig(configuration=configuration, controller=controller, mpc=mpc))
     m = result.metrics
-    return {"variant": variant, "cap": mpc.iterations, "fell": bool(result.fell),
+    return {"variant": variant, "cap": result.settings.mpc.iterations, "fell": bool(result.fell),
             "fall_time_s": float(result.record.t[-1]) if result.fell else None,
             "position_error_m": float(m.position_error_m),
             "iterations_mean": float(m.iterations_mean), "deadline_misses": int(m.deadline_misses),
@@ -77,7 +80,7 @@ def main() -> None:
           "errors are deterministic; solve times and misses depend on the machine's load "
           "(the `budget` row and the row of its cap run the same settings).\n\n"
           + "\n".join(lines))  # fmt: skip
-    command = "python benchmarks/cap_scan.py" + ("" if not args else " " + " ".join(args))
+    command = "python benchmarks/ablations/cap_scan.py" + ("" if not args else " " + " ".join(args))
     record("cap_scan", rows, md, command)
     print(md)
 

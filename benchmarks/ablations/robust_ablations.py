@@ -14,9 +14,13 @@ name) and rebuilds ``benchmarks/results/ablations/README.md``:
 - ``paths``: the default circle and spiral (rotated, PMPC, H 20, f 4) under each variant of the
   torque margin, the move-suppression (torque-rate) cost, feedback, factor and weights.
 
-Usage: ``python benchmarks/robust_ablations.py hard|standard|short|paths [--variant NAME ...]
-[--controller mpc,pmpc]`` (two runs in parallel, each pinned to one core, as the speed
-benchmark).
+It uses options that have since left the library (the deadline guard, the move-suppression
+cost, the rollout warm start, the scaled feedback correction): it runs at commit
+``e69327ed`` (``git checkout e69327ed -- pacro`` in a scratch clone) and refuses here.
+
+Usage: ``python benchmarks/ablations/robust_ablations.py hard|standard|short|paths
+[--variant NAME ...] [--controller mpc,pmpc]`` (two runs in parallel, each pinned to one
+core, as the speed benchmark).
 """
 
 from __future__ import annotations
@@ -220,8 +224,8 @@ def _table(rows: list[dict], part: str) -> list[str]:
 
 def write_page(data: dict) -> None:
     """``README.md`` from every part recorded so far."""
-    lines = ["<!-- produced by `python benchmarks/robust_ablations.py PART`, PART in hard, "
-             "standard, short, paths -->",
+    lines = ["<!-- produced by `python benchmarks/ablations/robust_ablations.py PART`, PART in "
+             "hard, standard, short, paths -->",
              "# Ablations of the fast strategy", "",
              "Rows marked *report weights:* use the report's cost weights "
              "(`CostWeights.setpoint` / `tracking`), the fast strategy's default before its "
@@ -260,6 +264,12 @@ def write_page(data: dict) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
+    import pacro.control
+
+    if not hasattr(pacro.control.MpcSettings(), "deadline_guard"):
+        print("error: this ablation uses options removed from pacro after commit e69327ed; "
+              "run it at that commit", file=sys.stderr)
+        return 2
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("part", choices=("hard", "standard", "short", "paths"))
     parser.add_argument("--variant", action="append", help="variant names (default: all)")

@@ -1,6 +1,6 @@
 """Measure the design choices of pacro's control layer on the headline task.
 
-Run: taskset -c 0 python benchmarks/ablations.py
+Run: taskset -c 0 python benchmarks/ablations/ablations.py
 (a) actuation: hinge inputs penalised (native, the default) vs a 4-input selection (Python) vs full
     actuation with zero hinge bounds (the report's), all with the fast strategy;
 (b) preplanning grid: 3000 nodes of 2 ms (the report's) vs 750 nodes of 8 ms;
@@ -10,9 +10,12 @@ Run: taskset -c 0 python benchmarks/ablations.py
 
 from __future__ import annotations
 
+import sys
 from dataclasses import replace
+from pathlib import Path
 
-from _record import record
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))  # benchmarks/_record.py
+from _record import record  # noqa: E402
 
 from pacro.control import (
     CircleTask,
@@ -94,7 +97,7 @@ def main() -> None:
         "one variable changed at a time. Errors over the last 0.6 s (setpoint) or the whole "
         "run (circle).\n\n" + "\n".join(lines)
     )
-    record("ablations", rows, md, "taskset -c 0 python benchmarks/ablations.py")
+    record("ablations", rows, md, "taskset -c 0 python benchmarks/ablations/ablations.py")
 
 
 if __name__ == "__main__":
