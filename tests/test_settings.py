@@ -169,3 +169,33 @@ def test_load_settings_reads_a_summary_file(tmp_path):
     path.write_text(json.dumps(result.summary(), default=float))
     task, settings = load_settings(path)
     assert task == SetpointTask() and settings == result.settings
+
+
+def test_threads_change_the_time_not_the_numbers():
+    import os
+
+    task = SetpointTask()
+    one = run(task, RunConfig(duration=0.3, mpc=MpcSettings(threads=1)))
+    two = run(task, RunConfig(duration=0.3, mpc=MpcSettings(threads=2)))
+    np.testing.assert_array_equal(one.record.tau, two.record.tau)
+    assert one.settings.mpc.problem.threads == 1
+    assert two.settings.mpc.problem.threads == min(2, len(os.sched_getaffinity(0)))
+
+
+def test_a_pinned_process_resolves_and_runs_one_thread():
+    import os
+
+    cores = os.sched_getaffinity(0)
+    try:
+        os.sched_setaffinity(0, {max(cores)})
+        settings = resolve_run(SetpointTask(), RunConfig(duration=0.1))
+        assert settings.mpc.problem.threads == 1
+        from pacro.control import prepare
+
+        wide = dataclasses.replace(settings, mpc=dataclasses.replace(
+            settings.mpc, problem=dataclasses.replace(settings.mpc.problem, threads=2)))
+        prepared = prepare(SetpointTask(), wide)  # a record made on two cores, replayed on one
+        assert prepared.config.mpc.problem.threads == 1
+        assert prepared.controller.problem.nthreads == 1
+    finally:
+        os.sched_setaffinity(0, cores)

@@ -81,9 +81,16 @@ class MpcController:
         # Acceleration references: the plan's mean acceleration over each node (else zero).
         nv = factory.model.nv
         has_plan = self._state_plan is not None and bool(self.handles.acceleration)
-        self._v_plan = self._state_plan[:, -nv:] if has_plan else None  # a view, not a copy
-        self._node_dts = np.asarray(dts)
-        self._a_ref = np.zeros(nv)
+        # Contiguous: np.take of rows from a column slice is several times slower.
+        self._v_plan = np.ascontiguousarray(self._state_plan[:, -nv:]) if has_plan else None
+        # Per solve, all nodes at once: (v[s + o[k+1]] - v[s + o[k]]) / dt_k into buffers
+        # (the same operations per element as node by node; a third of the solve's Python time
+        # was these 40 small ufunc calls).
+        self._node_dts = np.asarray(dts)[:, None]
+        self._a_refs = np.zeros((h, nv))
+        self._a_rows = list(self._a_refs)  # row views, built once
+        self._v_next = np.zeros((h, nv))
+        self._node_steps = np.zeros(h, dtype=int), np.zeros(h, dtype=int)
         f = settings.factor
         self.solver = crocoddyl.SolverBoxFDDP(self.problem)
         solver = settings.solver
@@ -98,6 +105,7 @@ class MpcController:
         self._u0 = np.zeros(self.nu)
         self._gain = np.zeros((self.nu, factory.state.ndx))
         self._x_nominal = np.zeros((f + 1, factory.state.nx))
+        self._nominal_weights = (np.arange(f + 1) / f)[:, None]  # j / f, as a column
         self._last_solve_step = n_total - 1 - int(self._offsets[-1])
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
         self._iterations = solver.max_iterations
@@ -116,11 +124,15 @@ class MpcController:
             for k, activation in enumerate(self.handles.angle):
                 activation.bounds = self._angle_bounds[sim_step + offsets[k]]
         if self._v_plan is not None:
-            v, a = self._v_plan, self._a_ref
-            for k, residual in enumerate(self.handles.acceleration):
-                np.subtract(v[sim_step + offsets[k + 1]], v[sim_step + offsets[k]], out=a)
-                a /= self._node_dts[k]
-                residual.reference = a
+            a, v_next, (start, end) = self._a_refs, self._v_next, self._node_steps
+            np.add(offsets[:-1], sim_step, out=start)
+            np.add(offsets[1:], sim_step, out=end)
+            np.take(self._v_plan, end, axis=0, out=v_next)
+            np.take(self._v_plan, start, axis=0, out=a)
+            np.subtract(v_next, a, out=a)
+            np.divide(a, self._node_dts, out=a)
+            for residual, row in zip(self.handles.acceleration, self._a_rows, strict=True):
+                residual.reference = row
         self._set_terminal(sim_step)
 
     def _set_terminal(self, sim_step: int) -> None:
@@ -147,10 +159,10 @@ class MpcController:
         self._u0[:] = self._us[0]
         if self._feedback:
             self._gain[:] = self.solver.K[0]
-            x_next = self._xs[1]
-            f = self.settings.factor
-            for j in range(f + 1):  # nominal states between this solve and the next
-                self._x_nominal[j] = x + (j / f) * (x_next - x)
+            # Nominal states between this solve and the next: x + (j / f) (x_next - x).
+            nominal = self._x_nominal
+            np.multiply(self._nominal_weights, self._xs[1] - x, out=nominal)
+            np.add(nominal, x, out=nominal)
         return done
 
     # -- public API -------------------------------------------------------------------------

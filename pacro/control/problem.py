@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass, field, replace
 
 import crocoddyl
@@ -140,9 +141,10 @@ class ProblemSettings:
             with bounds of (1 - margin) x limit, so the MPC has room to correct what the
             plan did not foresee; the actuators still get the full limit [-].
         weights: Cost weights.
-        threads: Threads Crocoddyl may use to evaluate the nodes. pacro's figures are
-            single-core; an all-native problem otherwise takes every core (OpenMP), which also
-            collapses when the process is later pinned to fewer cores.
+        threads: Threads Crocoddyl evaluates the nodes with (OpenMP; at most the cores of the
+            process, and 1 with a Python-derived model). Results do not depend on it. Left to
+            OpenMP, an all-native problem takes every core, which collapses when the process
+            is later pinned to fewer, so it is always set.
     """
 
     actuation: str = "penalized"
@@ -231,6 +233,10 @@ class ProblemFactory:
         hinge_bound = 1.0 if settings.actuation == "penalized" else 0.0  # [N m], never reached
         self.u_lb = np.concatenate([-limits, np.full(self.nu - N_ARM, -hinge_bound)])
         self.u_ub = -self.u_lb
+        # Python-derived models (selection actuation, log barrier) switch Crocoddyl's
+        # multithreading off; more threads than cores slow OpenMP down tenfold and more.
+        native = settings.actuation != "selection" and settings.joint_barrier != "log"
+        self.threads = min(settings.threads, len(os.sched_getaffinity(0))) if native else 1
 
     # -- cost terms -------------------------------------------------------------------------
     def _rotation_residual(self):
@@ -372,8 +378,8 @@ class ProblemFactory:
         problem = crocoddyl.ShootingProblem(self.x0.copy(), running, terminal)
         # Once any Python-derived model exists in the process, Crocoddyl runs single-threaded
         # (and warns on stderr if nthreads is set): only set it where it differs.
-        if problem.nthreads != self.settings.threads:
-            problem.nthreads = self.settings.threads
+        if problem.nthreads != self.threads:
+            problem.nthreads = self.threads
         return problem, handles
 
     def tip_position(self, x: np.ndarray) -> np.ndarray:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import os
 import time
 from dataclasses import asdict, dataclass, field, replace
 
@@ -291,6 +292,10 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
         if abs(settings.mpc.sim_dt - sim_dt) > 1e-12:
             raise ParameterError("mpc.sim_dt", settings.mpc.sim_dt,
                                  f"the plant's timestep {sim_dt}")  # fmt: skip
+    cores = len(os.sched_getaffinity(0))
+    if settings.mpc.problem.threads > cores:  # e.g. a record replayed on a pinned process
+        problem = replace(settings.mpc.problem, threads=cores)
+        settings = replace(settings, mpc=replace(settings.mpc, problem=problem))
     mpc = settings.mpc
     q0 = np.array(conf.q)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])

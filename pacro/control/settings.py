@@ -19,6 +19,18 @@ from .problem import ProblemSettings
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """Names of the strategies (:mod:`pacro.control.strategy` says what each does)."""
 
+MAX_THREADS = 2
+"""Most threads a run's problem is evaluated with. Two threads over the 20 nodes of the
+headline run cut its median online solve by about 15 % where the second core is free
+(``benchmarks/results/node_costs.md``); the nodes are too small for more to pay."""
+
+
+def available_threads() -> int:
+    """Threads a problem of this process may use: its cores, at most :data:`MAX_THREADS`."""
+    import os
+
+    return max(1, min(MAX_THREADS, len(os.sched_getaffinity(0))))
+
 
 def _positive_int(name: str, value: object, allow_none: bool = False) -> None:
     if value is None and allow_none:
@@ -59,6 +71,9 @@ class MpcSettings:
         angle_margin: PMPC: added to the bound [rad].
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
+        threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
+            process may use, at most :data:`MAX_THREADS`; a sweep pins each run to one core).
+            The results are bit-identical whatever the number; only the time changes.
     """
 
     horizon: int = 20
@@ -80,6 +95,7 @@ class MpcSettings:
     angle_beta: float = 1.0  # [-]
     angle_margin: float = 0.002  # [rad]
     problem: ProblemSettings | None = None
+    threads: int | None = None
 
     def __post_init__(self) -> None:
         if self.strategy not in STRATEGIES:
@@ -88,6 +104,7 @@ class MpcSettings:
             _positive_int(name, getattr(self, name))
         _positive_int("max_iterations", self.max_iterations, allow_none=True)
         _positive_int("tail_factor", self.tail_factor, allow_none=True)
+        _positive_int("threads", self.threads, allow_none=True)
         for name in ("warm_regularization", "feedback"):
             _optional_bool(name, getattr(self, name))
         if not isinstance(self.deadline_budget, bool):

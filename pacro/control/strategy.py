@@ -19,7 +19,13 @@ from typing import Protocol
 from ..exceptions import UnknownNameError
 from .preplan import PreplanSettings
 from .problem import CostWeights, ProblemSettings
-from .settings import STRATEGIES, ControllerSettings, MpcSettings, SolverSettings
+from .settings import (
+    STRATEGIES,
+    ControllerSettings,
+    MpcSettings,
+    SolverSettings,
+    available_threads,
+)
 
 CROCODDYL_STOP_THRESHOLD = 5e-5
 """Crocoddyl 3.2's default ``th_stop`` (a test checks it against the solver)."""
@@ -133,7 +139,8 @@ class _Common:
         if weights is None:  # an explicit formulation brings its own weights
             weights = problem.weights if request.problem else self.online_weights(
                 controller, setpoint)  # fmt: skip
-        problem = replace(problem, weights=weights)
+        problem = replace(problem, weights=weights,
+                          threads=_pick(request.threads, available_threads()))  # fmt: skip
         cap, rule = self.iterations(request)
         if request.max_iterations is not None:
             cap, rule = request.max_iterations, "given"
