@@ -87,9 +87,15 @@ def main() -> None:
             f"| {r['actuation']} | {r['joint_barrier']} | {1e6 * r['node_calc_s']:.1f} "
             f"| {1e6 * r['node_calcdiff_s']:.1f} | {1e3 * r['solve_1_iteration_s']:.3f} |"
         )
+    from pacro.experiments import host_probe_ms
+
+    probe = host_probe_ms()
     loop = closed_loop_breakdown()
     rows.append(loop)
     lines += [
+        "",
+        f"Host probe (`pacro.experiments.host_probe_ms`, the sweeps' records carry it): "
+        f"{probe:.3f} ms; compare figures only with pages of the same probe.",
         "",
         "Headline run (PMPC, H 20, f = 4, fast strategy), closed loop, per online solve "
         f"({loop['solves']} solves, {loop['iterations_mean']:.3f} iterations on average):",

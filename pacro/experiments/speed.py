@@ -57,6 +57,7 @@ def _row(case: SpeedCase, record: dict) -> dict:
            "factor": case.factor}  # fmt: skip
     for k in (*SPEED_KEYS, "deadline_s", "solves", "preplan_time_s", "reason"):
         row.setdefault(k, record[k])
+    row["host_probe_ms"] = record.get("host_probe_ms")
     return row
 
 
@@ -108,9 +109,9 @@ def speed_markdown(rows: list[dict]) -> str:
     head = (
         "| task | strategy | H | f | solve median / p95 / max [ms] | iterations | deadline "
         "misses | solver time [s] | RTF | speed-up | position error [m] | angle error [deg] "
-        "| fell |"
+        "| fell | host probe [ms] |"
     )
-    lines = [head, "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines = [head, "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
 
     def ms(r: dict, key: str) -> str:
         v = r[key]
@@ -124,6 +125,7 @@ def speed_markdown(rows: list[dict]) -> str:
             f"{ms(r, 'solve_time_max_s')} "
             f"| {r['iterations_mean']:.2f} | {r['deadline_misses']}/{r['solves']} | "
             f"{r['solver_time_s']:.3f} | {r['real_time_factor']:.2f} | {speed} | "
-            f"{r['position_error_m']:.3e} | {r['angle_error_deg']:.3e} | {r['fell']} |"
+            f"{r['position_error_m']:.3e} | {r['angle_error_deg']:.3e} | {r['fell']} | "
+            f"{'-' if r.get('host_probe_ms') is None else format(r['host_probe_ms'], '.3f')} |"
         )
     return "\n".join(lines)
