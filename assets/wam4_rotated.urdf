@@ -32,9 +32,9 @@
   </link>
   <link name="shoulder_pitch_link">
     <inertial>
-      <origin xyz="-0.00236983 0.03105614 0.01542114" rpy="0 0 0"/>
+      <origin xyz="-0.00236983 -0.01542114 0.03105614" rpy="0 0 0"/>
       <mass value="3.87493756"/>
-      <inertia ixx="0.02140958" ixy="0.00027172" ixz="2.461e-05" iyy="0.01377875" iyz="-0.0018192" izz="0.01558906"/>
+      <inertia ixx="0.02140958" ixy="-2.461e-05" ixz="0.00027172" iyy="0.01558906" iyz="0.0018192" izz="0.01377875"/>
     </inertial>
     <visual name="shoulder_pitch_link_visual_0">
       <origin xyz="0 0 0" rpy="0 0 0"/>
@@ -48,7 +48,7 @@
   </link>
   <link name="upper_arm_link">
     <inertial>
-      <origin xyz="-0.03825858 0.2075077 3.309e-05" rpy="0 0 0"/>
+      <origin xyz="0.00674142 -0.3424923 3.309e-05" rpy="0 0 0"/>
       <mass value="1.80228141"/>
       <inertia ixx="0.05911077" ixy="-0.00249612" ixz="7.38e-06" iyy="0.0032455" iyz="-1.767e-05" izz="0.05927043"/>
     </inertial>
@@ -73,7 +73,7 @@
   </link>
   <link name="forearm_link">
     <inertial>
-      <origin xyz="0.01095471 -2.567e-05 0.140539" rpy="0 0 0"/>
+      <origin xyz="-0.03404529 -2.567e-05 0.140539" rpy="0 0 0"/>
       <mass value="1.06513649"/>
       <inertia ixx="0.01848577" ixy="2.19e-06" ixz="-0.00160868" iyy="0.01891658" iyz="5.15e-06" izz="0.00197517"/>
     </inertial>

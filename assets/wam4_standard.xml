@@ -24,19 +24,19 @@
         <geom name="shoulder_yaw_link_visual_0" class="visual" type="cylinder" size="0.09 0.12" pos="0 0.12 0" quat="0.7071067811865476 0.7071067811865475 0 0" rgba="0.75 0.75 0.78 1"/>
         <geom name="shoulder_yaw_link_collision_0" class="collision" type="cylinder" size="0.09 0.12" pos="0 0.12 0" quat="0.7071067811865476 0.7071067811865475 0 0"/>
         <body name="shoulder_pitch_link" pos="0 0 0">
-          <inertial pos="-0.00236983 0.03105614 0.01542114" mass="3.87493756" fullinertia="0.02140958 0.01377875 0.01558906 0.00027172 2.461e-05 -0.0018192"/>
+          <inertial pos="-0.00236983 -0.01542114 0.03105614" mass="3.87493756" fullinertia="0.02140958 0.01558906 0.01377875 -2.461e-05 0.00027172 0.0018192"/>
           <joint name="shoulder_pitch" axis="0 0 1" range="-2 2" limited="true"/>
           <geom name="shoulder_pitch_link_visual_0" class="visual" type="sphere" size="0.085" pos="0 0 0" rgba="0.75 0.75 0.78 1"/>
           <geom name="shoulder_pitch_link_collision_0" class="collision" type="sphere" size="0.085" pos="0 0 0"/>
           <body name="upper_arm_link" pos="0 0 0">
-            <inertial pos="-0.03825858 0.2075077 3.309e-05" mass="1.80228141" fullinertia="0.05911077 0.0032455 0.05927043 -0.00249612 7.38e-06 -1.767e-05"/>
+            <inertial pos="0.00674142 -0.3424923 3.309e-05" mass="1.80228141" fullinertia="0.05911077 0.0032455 0.05927043 -0.00249612 7.38e-06 -1.767e-05"/>
             <joint name="shoulder_roll" axis="0 -1 0" range="-2.8 2.8" limited="true"/>
             <geom name="upper_arm_link_visual_0" class="visual" type="cylinder" size="0.045 0.25" pos="0 -0.25 0" quat="0.7071067811865476 0.7071067811865475 0 0" rgba="0.75 0.75 0.78 1"/>
             <geom name="upper_arm_link_collision_0" class="collision" type="cylinder" size="0.045 0.25" pos="0 -0.25 0" quat="0.7071067811865476 0.7071067811865475 0 0"/>
             <geom name="upper_arm_link_visual_1" class="visual" type="sphere" size="0.055" pos="0.045 -0.55 0" rgba="0.75 0.75 0.78 1"/>
             <geom name="upper_arm_link_collision_1" class="collision" type="sphere" size="0.055" pos="0.045 -0.55 0"/>
             <body name="forearm_link" pos="0.045 -0.55 0" quat="0.7071067811865476 0.7071067811865475 0 0">
-              <inertial pos="0.01095471 -2.567e-05 0.140539" mass="1.06513649" fullinertia="0.01848577 0.01891658 0.00197517 2.19e-06 -0.00160868 5.15e-06"/>
+              <inertial pos="-0.03404529 -2.567e-05 0.140539" mass="1.06513649" fullinertia="0.01848577 0.01891658 0.00197517 2.19e-06 -0.00160868 5.15e-06"/>
               <joint name="elbow" axis="0 1 0" range="-0.9 3.1" limited="true"/>
               <geom name="forearm_link_visual_0" class="visual" type="cylinder" size="0.035 0.15" pos="-0.045 0 0.19" rgba="0.75 0.75 0.78 1"/>
               <geom name="forearm_link_collision_0" class="collision" type="cylinder" size="0.035 0.15" pos="-0.045 0 0.19"/>
@@ -83,5 +83,6 @@
   <keyframe>
     <key name="standard" qpos="0 -0.3 0 0.3 0 0"/>
     <key name="standard-angled" qpos="0 -1.7 0 1.7 0 0"/>
+    <key name="lab" qpos="0 -1.3 0 1.3 0 0"/>
   </keyframe>
 </mujoco>

@@ -83,5 +83,6 @@
   <keyframe>
     <key name="standard" qpos="0 -0.3 0 0.3 0 0"/>
     <key name="standard-angled" qpos="0 -1.7 0 1.7 0 0"/>
+    <key name="lab" qpos="0 -1.3 0 1.3 0 0"/>
   </keyframe>
 </mujoco>

@@ -114,14 +114,16 @@ def test_regularization_decay_balances_a_far_setpoint():
     # Standard configuration, H 10 f 4 (13 iterations), 15 cm along -x: a regularisation kept
     # whole after the hard first solves stalls the next ones at their cap and the pendulum
     # falls within 0.7 s; divided by ten per solve, the solves converge and it balances.
-    # (Measured with the gains applied between solves, as plain MPC did on setpoints then.)
-    task = SetpointTask("x", 0.15, -1)
+    # (Measured with the gains applied between solves, as plain MPC did on setpoints then, on
+    # the arm model before its inertials were mapped into pacro's frames: with the mapped
+    # inertials both balance this run, so the finding is pinned to the model it was made on.)
+    task, old = SetpointTask("x", 0.15, -1), {"spec_frames_unmapped": True}
     kept = run(task, RunConfig(configuration="standard", controller="mpc", duration=1.0,
                                mpc=MpcSettings(horizon=10, factor=4, feedback=True,
-                                               regularization_decay=1)))  # fmt: skip
+                                               regularization_decay=1)), **old)  # fmt: skip
     mpc = MpcSettings(horizon=10, factor=4, feedback=True)
     decayed = run(task, RunConfig(configuration="standard", controller="mpc", duration=1.0,
-                                  mpc=mpc))  # fmt: skip
+                                  mpc=mpc), **old)  # fmt: skip
     assert kept.fell and not decayed.fell
 
 

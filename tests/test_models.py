@@ -154,7 +154,7 @@ def test_contacts_do_not_change_dynamics():
     for _ in range(300):
         u = rng.uniform(-5, 5, 4)
         for d, m in zip(datas, (robot_only, scene), strict=True):
-            d.ctrl[:] = u
+            d.ctrl[:] = d.qfrc_bias[:4] + u  # gravity held: the arm moves but never lands
             mujoco.mj_step(m, d)
             assert d.ncon == 0
     assert np.array_equal(datas[0].qpos, datas[1].qpos)

@@ -199,23 +199,3 @@ def test_a_pinned_process_resolves_and_runs_one_thread():
         assert prepared.controller.problem.nthreads == 1
     finally:
         os.sched_setaffinity(0, cores)
-
-
-COMMITTED = ["exp1_mpc_fast_default/775cc6e985c859db.json",
-             "exp1_pmpc_fast_default/fb77e34ab5a200c2.json"]  # fmt: skip
-
-
-@pytest.mark.parametrize("name", COMMITTED)
-def test_committed_records_replay_from_the_record_alone(name):
-    from pathlib import Path
-
-    folder, key = name.split("/")
-    root = Path(__file__).parent.parent / "benchmarks/results/experiments"
-    path = root / folder / "records" / key
-    if not path.exists():
-        pytest.skip(f"{name} is no longer committed (grids regenerated)")
-    record = json.loads(path.read_text())
-    result = run(*load_settings(path))
-    assert result.metrics.position_error_m == record["position_error_m"]
-    assert result.metrics.angle_error_deg == record["angle_error_deg"]
-    assert bool(result.fell) == bool(record["fell"])

@@ -67,7 +67,7 @@ def test_detects_one_percent_mass_change():
 
 
 def test_detects_one_millimetre_com_shift():
-    report = _validate_mjcf(_perturb(r'pos="0.01095471 ', 'pos="0.01195471 '))
+    report = _validate_mjcf(_perturb(r'pos="-0.03404529 ', 'pos="-0.03304529 '))
     assert not report.passed
     assert report.diagnosis.startswith("body forearm_link: COM")
     assert report.result("body COM").max_error == pytest.approx(1e-3, rel=1e-6)
@@ -346,7 +346,7 @@ def test_cli_frame_map_without_both_files_is_a_usage_error(tmp_path):
     assert "--frame and --joint need both --urdf and --mjcf" in result.output
 
 
-def test_plausibility_flags_the_report_pendulum_and_passes_the_default(tmp_path):
+def test_plausibility_flags_the_report_presets_bodies_and_passes_the_default(tmp_path):
     from pacro.validate import check_mjcf, check_urdf
 
     for preset in ("default", "report"):
@@ -355,7 +355,8 @@ def test_plausibility_flags_the_report_pendulum_and_passes_the_default(tmp_path)
         (tmp_path / "a.xml").write_text(files.mjcf)
         for report in (check_urdf(tmp_path / "a.urdf"), check_mjcf(tmp_path / "a.xml")):
             flagged = [b.body for b in report.bodies if not b.plausible]
-            assert flagged == ([] if preset == "default" else ["pendulum"]), (preset, flagged)
+            expected_flags = ["upper_arm_link", "forearm_link", "pendulum"]  # COM, COM, inertia
+            assert flagged == ([] if preset == "default" else expected_flags), (preset, flagged)
             pendulum = next(b for b in report.bodies if b.body == "pendulum")
             # a solid cylinder's largest-possible ratio about its axis is 1/2
             expected = 0.5 if preset == "default" else 50.0

@@ -69,12 +69,12 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
 def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the sweep commands."""
     from ..control import CONTROLLERS, STRATEGIES
-    from ..models import CONFIGURATIONS, PRESETS
+    from ..models import PRESETS, REPORT_CONFIGURATIONS
 
     opts = [
         click.option("--controller", "controllers", default=",".join(CONTROLLERS[::-1]),
                      show_default=True, help=f"List of {', '.join(CONTROLLERS)}."),
-        click.option("--config", "configurations", default=",".join(CONFIGURATIONS),
+        click.option("--config", "configurations", default=",".join(REPORT_CONFIGURATIONS),
                      show_default=True, help="List of initial configurations."),
         click.option("--strategy", "strategies", default="fast", show_default=True,
                      help=f"List of {', '.join(STRATEGIES)}."),

@@ -41,6 +41,8 @@ def _print_report(report) -> None:
             click.echo(f"    {d.description}  [{seen[d.observable]}]")  # fmt: skip
     if report.diagnosis:
         click.echo(f"  diagnosis: {report.diagnosis}")
+    for line in report.plausibility:
+        click.echo(f"  plausibility: {line}")
     for note in report.notes:
         click.echo(f"  note: {note}")
     click.echo(f"  time: static {report.timings['static_s']:.3f} s, "
@@ -56,13 +58,16 @@ def _plausibility(urdf: Path | None, mjcf: Path | None, json_path: Path | None) 
     from ..validate import check_mjcf, check_urdf
 
     report = check_urdf(urdf) if urdf is not None else check_mjcf(mjcf)
-    click.echo(f"{report.source}: {'PLAUSIBLE' if report.passed else 'IMPLAUSIBLE'} (a "
-               f"principal moment above {report.tolerance:g} x the largest its geometry "
-               "allows is flagged)")  # fmt: skip
-    click.echo(f"  {'body':<22} {'mass [kg]':>10} {'moment/bound':>12}  status")
+    from ..validate import COM_TOLERANCE
+
+    click.echo(f"{report.source}: {'PLAUSIBLE' if report.passed else 'IMPLAUSIBLE'} (flagged: "
+               f"a principal moment above {report.tolerance:g} x the largest its geometry "
+               f"allows, a COM more than {COM_TOLERANCE:g} m outside it)")  # fmt: skip
+    click.echo(f"  {'body':<22} {'mass [kg]':>10} {'moment/bound':>12} {'COM outside [m]':>16}"
+               "  status")  # fmt: skip
     for b in report.bodies:
-        click.echo(f"  {b.body:<22} {b.mass:>10.4g} {b.ratio:>12.3g}  "
-                   f"{'ok' if b.plausible else 'IMPLAUSIBLE'}")  # fmt: skip
+        click.echo(f"  {b.body:<22} {b.mass:>10.4g} {b.ratio:>12.3g} {b.com_outside_m:>16.3g}"
+                   f"  {'ok' if b.plausible else 'IMPLAUSIBLE'}")  # fmt: skip
     for b in report.bodies:
         if not b.plausible:
             click.echo(f"  {b.description}")

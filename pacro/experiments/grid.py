@@ -25,7 +25,7 @@ from ..control import (
     Task,
 )
 from ..exceptions import ParameterError, UnknownNameError
-from ..models import CONFIGURATIONS, PRESETS
+from ..models import CONFIGURATIONS, PRESETS, REPORT_CONFIGURATIONS
 
 PATH_SHAPES: tuple[str, ...] = ("circle", "spiral", "figure-eight")
 """Moving-path tasks of ``pacro sweep paths``."""
@@ -201,7 +201,7 @@ def _product(**axes: Sequence) -> Iterable[dict]:
 
 def setpoint_grid(
     controllers: Sequence[str] = ("mpc",),
-    configurations: Sequence[str] = tuple(CONFIGURATIONS),
+    configurations: Sequence[str] = REPORT_CONFIGURATIONS,
     tasks: Sequence[tuple[str, float, int]] = REPORT_SETPOINTS,
     horizons: Sequence[int] = REPORT_HORIZONS,
     factors: Sequence[int] = REPORT_FACTORS,
@@ -231,7 +231,7 @@ def path_grid(
     radii: Sequence[float] | None = None,
     revolutions: Sequence[int] | None = None,
     controllers: Sequence[str] = ("mpc", "pmpc"),
-    configurations: Sequence[str] = tuple(CONFIGURATIONS),
+    configurations: Sequence[str] = REPORT_CONFIGURATIONS,
     horizons: Sequence[int] = (20,),
     factors: Sequence[int] = (4,),
     strategies: Sequence[str] = ("fast",),

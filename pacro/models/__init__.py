@@ -1,7 +1,13 @@
 """Model layer: one parametric WAM + pendulum description -> matching URDF and MJCF."""
 
 from ._spec import Frame, Geometry, Inertial, Joint, Link, Pose, RobotDescription
-from .configurations import CONFIGURATIONS, Configuration, configurations_for, get_configuration
+from .configurations import (
+    CONFIGURATIONS,
+    REPORT_CONFIGURATIONS,
+    Configuration,
+    configurations_for,
+    get_configuration,
+)
 from .loaders import (
     ModelFiles,
     generate,
@@ -31,6 +37,7 @@ from .wam import (
 __all__ = [
     "ARM_JOINTS",
     "CONFIGURATIONS",
+    "REPORT_CONFIGURATIONS",
     "FRAMES",
     "FRICTIONS",
     "IDENTIFIED_FRICTION",

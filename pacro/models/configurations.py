@@ -1,4 +1,4 @@
-"""The report's named initial configurations (Table I)."""
+"""Named initial configurations: the report's (Table I) and the lab rig's."""
 
 from __future__ import annotations
 
@@ -37,8 +37,14 @@ CONFIGURATIONS: dict[str, Configuration] = {
         Configuration("standard-angled", "standard", (0.0, -1.7, 0.0, 1.7, 0.0, 0.0)),
         Configuration("rotated", "rotated", (0.0, -0.78, 0.0, 2.37, 0.0, 0.0)),
         Configuration("human-like", "rotated", (0.0, -1.6, 1.55, 1.6, 0.0, 1.55)),
+        # The real rig's hold posture (logs in shared/data/lab-real-wam): in pacro's frames the
+        # pendulum is upright at zero hinge angles there on the standard mount only.
+        Configuration("lab", "standard", (0.0, -1.3, 0.0, 1.3, 0.0, 0.0)),
     )
 }
+
+REPORT_CONFIGURATIONS: tuple[str, ...] = ("standard", "standard-angled", "rotated", "human-like")
+"""The report's Table I: the configurations its grids (and pacro's sweeps by default) use."""
 
 
 def get_configuration(name: str) -> Configuration:

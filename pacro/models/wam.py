@@ -4,7 +4,8 @@ Sources of every default (see also ``shared/reference/wam.md`` of the project):
 
 * Kinematic chain: the report's model files (Barrett inertial-specification link frames).
 * Link masses, COMs and COM-referenced inertia tensors: Barrett "inertial specifications"
-  (Sept 2008) / libbarrett ``config/wam4.conf``, with the report's extra digits of mass and COM.
+  (Sept 2008) / libbarrett ``config/wam4.conf``, with the report's extra digits of mass and COM,
+  transformed from the specification's DH link frames into pacro's (:mod:`._barrett`).
 * Torque limits 150, 125, 40, 60 N m: the lab's own MuJoCo robot models (``max_ctrl``).
   Barrett publishes no official peak torque; other sources are listed in :data:`TORQUE_LIMITS`.
 * Velocity limit 200 rad/s: the report's model files (no controller here enforces it).
@@ -19,6 +20,7 @@ from dataclasses import dataclass, field, replace
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
+from . import _barrett
 from ._spec import Frame, Geometry, Inertial, Joint, Link, Pose, RobotDescription
 
 MOUNTS: tuple[str, ...] = ("standard", "rotated")
@@ -44,34 +46,6 @@ IDENTIFIED_FRICTION: dict[str, tuple[float, float, float, float]] = {
     "coulomb": (1.70477, 1.43072, 0.685072, 0.854358),  # [N m]
 }
 """Joint friction identified on the real WAM (same lab, later work)."""
-
-# Barrett inertial specification: mass [kg], COM [m], (ixx iyy izz ixy ixz iyz) about the COM.
-_WAM_LINKS: tuple[tuple[str, float, tuple[float, float, float], tuple[float, ...]], ...] = (
-    (
-        "shoulder_yaw_link",
-        10.76768767,
-        (-0.00443422, 0.12189039, -0.00066489),
-        (134880.33e-6, 113283.69e-6, 90463.30e-6, -2130.41e-6, -124.85e-6, 685.55e-6),
-    ),
-    (
-        "shoulder_pitch_link",
-        3.87493756,
-        (-0.00236983, 0.03105614, 0.01542114),
-        (21409.58e-6, 13778.75e-6, 15589.06e-6, 271.72e-6, 24.61e-6, -1819.20e-6),
-    ),
-    (
-        "upper_arm_link",
-        1.80228141,
-        (-0.03825858, 0.20750770, 0.00003309),
-        (59110.77e-6, 3245.50e-6, 59270.43e-6, -2496.12e-6, 7.38e-6, -17.67e-6),
-    ),
-    (
-        "forearm_link",
-        1.06513649,
-        (0.01095471, -0.00002567, 0.14053900),
-        (18485.77e-6, 18916.58e-6, 1975.17e-6, 2.19e-6, -1608.68e-6, 5.15e-6),
-    ),
-)
 
 # The report's files: the COM tensors above shifted to the link origin, used as COM tensors.
 _REPORT_INERTIAS: tuple[tuple[float, ...], ...] = (
@@ -173,6 +147,9 @@ class WamParams:
         friction: J1..J4 Coulomb friction [N m].
         armature: J1..J4 reflected rotor inertia [kg m^2].
         inertia_about_origin: Reproduce the report's mistake: link tensors about the link origin.
+        spec_frames_unmapped: Reproduce the report's mistake: the specification's COMs and
+            tensors written unchanged into pacro's link frames, which are not the
+            specification's (the upper arm's COM then lies 0.21 m behind the shoulder).
         plate_thickness: Base plate height [m] (massless).
         pole_length: Connection pole height [m] (massless).
         pendulum: The pendulum.
@@ -186,6 +163,7 @@ class WamParams:
     friction: tuple[float, float, float, float] = (0.0,) * 4  # [N m]
     armature: tuple[float, float, float, float] = (0.0,) * 4  # [kg m^2]
     inertia_about_origin: bool = False
+    spec_frames_unmapped: bool = False
     plate_thickness: float = 0.005  # [m]
     pole_length: float = 0.05  # [m]
     pendulum: PendulumParams = field(default_factory=PendulumParams)
@@ -240,6 +218,7 @@ def preset_params(preset: str = "default", mount: str = "standard",
             mount=mount,
             torque_limits=TORQUE_LIMITS["report"],
             inertia_about_origin=True,
+            spec_frames_unmapped=True,
             pendulum=PendulumParams(inertia=_REPORT_PENDULUM_INERTIA),
             preset="report",
         )
@@ -261,7 +240,9 @@ def build_wam(params: WamParams | None = None) -> RobotDescription:
     base_rpy = (0.0, 0.0, 0.0) if p.mount == "standard" else (-_HALF_PI, 0.0, 0.0)
     links = [Link("world"), Link("wam_base", geometry=_ARM_GEOMETRY["wam_base"])]
     joints = [Joint("wam_mount", "fixed", "world", "wam_base", Pose(BASE_POSITION, base_rpy))]
-    for i, (link_name, mass, com, six) in enumerate(_WAM_LINKS):
+    mapped = _barrett.link_inertials()
+    for i, link_name in enumerate(_barrett.LINKS):
+        mass, com, six = _barrett.SPEC[i] if p.spec_frames_unmapped else mapped[i]
         inertia = _REPORT_INERTIAS[i] if p.inertia_about_origin else six
         links.append(Link(link_name, Inertial(mass, com, inertia), _ARM_GEOMETRY[link_name]))
         name, parent, child, xyz, rpy, axis, lower, upper = _ARM_CHAIN[i]

@@ -3,7 +3,14 @@
 from ._pair import FramePair, MatchedJoint, ModelPair
 from .convert import mjcf_from_urdf
 from .core import BUILTIN_FRAMES, builtin_setups, validate_builtin, validate_files, validate_pair
-from .plausibility import BodyPlausibility, PlausibilityReport, check_mjcf, check_urdf
+from .plausibility import (
+    COM_TOLERANCE,
+    BodyPlausibility,
+    PlausibilityReport,
+    check_mj_model,
+    check_mjcf,
+    check_urdf,
+)
 from .report import Finding, QuantityResult, Tolerances, ValidationReport, ValidationSettings
 
 __all__ = [
@@ -11,6 +18,8 @@ __all__ = [
     "BodyPlausibility",
     "Finding",
     "PlausibilityReport",
+    "COM_TOLERANCE",
+    "check_mj_model",
     "check_mjcf",
     "check_urdf",
     "FramePair",

@@ -15,6 +15,7 @@ from ._precision import FULL_PRECISION, SAFETY, perturbed_models, rounding_unit
 from ._rollout import SUPPORTED_INTEGRATORS, agreement_horizon, rollout
 from ._sampled import compare_sampled
 from ._static import UNITS, compare_static, difference, pin_values
+from .plausibility import check_mj_model
 from .report import Finding, QuantityResult, ValidationReport, ValidationSettings
 
 BUILTIN_FRAMES: tuple[tuple[str, str], ...] = tuple((f, f) for f in FRAMES)
@@ -192,10 +193,12 @@ def validate_pair(pair: ModelPair, settings: ValidationSettings | None = None) -
                 f"{r.worst_item} ({r.max_error:.3g} {r.unit} > {r.tolerance:.3g})"
             )
     notes += _precision_notes(pair, findings, settings, unit)
+    plausible = check_mj_model(pair.mj_model, pair.mjcf_source)
+    flags = tuple(b.description for b in plausible.bodies if not b.plausible)
     return ValidationReport(pair.urdf_source, pair.mjcf_source,
                             tuple(j.name for j in pair.joints), tuple(f.name for f in pair.frames),
                             settings, tuple(results), diagnosis, tuple(notes), timings,
-                            tuple(discrepancies), tuple(pair.matching))  # fmt: skip
+                            tuple(discrepancies), tuple(pair.matching), flags)  # fmt: skip
 
 
 def _precision_notes(pair: ModelPair, findings: list[Finding], settings: ValidationSettings,

@@ -1,4 +1,4 @@
-"""Plausibility of one file alone: can each body of its drawn size have its inertia.
+"""Plausibility of one file alone: can each body of its drawn size have its inertia and COM.
 
 A mass ``m`` inside a shape can have, about any axis through its centre of mass, a moment of
 inertia of at most ``m * max d^2``, with ``d`` the distance of the shape's points from that axis
@@ -6,7 +6,9 @@ inertia of at most ``m * max d^2``, with ``d`` the distance of the shape's point
 impossible for the body as drawn: a typo, a wrong unit, or the tensor of another shape (the
 report's files give a 0.015 m-radius pendulum the inertia of a 0.15 m-radius one). The check
 uses each body's collision geometry (else its visual geometry) through trimesh, and reports the
-solid shape's own moments at the same mass beside the bound.
+solid shape's own moments at the same mass beside the bound. A body's centre of mass must lie
+inside that geometry too: one outside it by more than :data:`COM_TOLERANCE` is flagged with
+its distance (a COM written in the wrong frame, as the report's files do for the upper arm).
 """
 
 from __future__ import annotations
@@ -29,6 +31,12 @@ shoulder_yaw_link, whose tensor is about the link origin instead of the COM, rea
 wrong, but within what approximate shapes leave open."""
 
 
+COM_TOLERANCE = 0.01
+"""A centre of mass is flagged more than 0.01 m outside its body's geometry [m]. Drawn shapes
+approximate the real links; pacro's default preset keeps every COM inside its shapes, the
+report preset's upper arm COM lies 0.21 m and its forearm COM 0.021 m outside them."""
+
+
 @dataclass(frozen=True)
 class BodyPlausibility:
     """One body's declared inertia against its geometry.
@@ -41,8 +49,9 @@ class BodyPlausibility:
             geometry [kg m^2].
         solid: The solid geometry's own moments about the same axes at the same mass [kg m^2].
         ratio: Largest moment / bound [-].
-        plausible: ``ratio <= tolerance``.
-        description: One line for the report.
+        com_outside_m: Distance of the COM outside the geometry (0 inside) [m].
+        plausible: ``ratio <= tolerance`` and ``com_outside_m <= COM_TOLERANCE``.
+        description: One line for the report (each problem found, else the inertia ratio).
     """
 
     body: str
@@ -51,6 +60,7 @@ class BodyPlausibility:
     bound: tuple[float, float, float]
     solid: tuple[float, float, float]
     ratio: float
+    com_outside_m: float
     plausible: bool
     description: str
 
@@ -95,6 +105,22 @@ def _shape(kind: str, size: tuple[float, ...], transform: np.ndarray) -> trimesh
     return mesh
 
 
+def com_outside(com: np.ndarray, meshes: list[trimesh.Trimesh]) -> float:
+    """Distance of ``com`` outside the union of ``meshes`` (0 if inside any) [m].
+
+    A mesh that is not watertight is replaced by its convex hull.
+    """
+    outside = np.inf
+    point = np.asarray(com, dtype=float).reshape(1, 3)
+    for mesh in meshes:
+        solid = mesh if mesh.is_watertight else mesh.convex_hull
+        signed = float(trimesh.proximity.signed_distance(solid, point)[0])  # > 0 inside
+        if signed >= 0:
+            return 0.0
+        outside = min(outside, -signed)
+    return float(outside)
+
+
 def judge_body(name: str, mass: float, com: np.ndarray, inertia: np.ndarray,
                meshes: list[trimesh.Trimesh], tolerance: float = TOLERANCE
                ) -> BodyPlausibility:  # fmt: skip
@@ -121,9 +147,16 @@ def judge_body(name: str, mass: float, com: np.ndarray, inertia: np.ndarray,
     desc = (f"body {name}: principal moment {moments[k]:.4g} kg m^2 is {ratio:.3g} x the "
             f"largest a {mass:.4g} kg mass inside its geometry can have ({bound[k]:.4g}; the "
             f"solid shape: {solid[k]:.4g})")  # fmt: skip
+    outside = com_outside(com, meshes)
+    com_ok = outside <= COM_TOLERANCE
+    if not com_ok:
+        where = ", ".join(f"{v:.4g}" for v in com)
+        com_desc = (f"body {name}: centre of mass ({where}) m lies {outside:.3g} m outside its "
+                    f"geometry (tolerance {COM_TOLERANCE:g} m)")  # fmt: skip
+        desc = com_desc if ratio <= tolerance else f"{desc}; {com_desc[len(name) + 7:]}"
     return BodyPlausibility(name, float(mass), tuple(float(m) for m in moments),
-                            tuple(bound), tuple(solid), ratio, ratio <= tolerance,
-                            desc)  # fmt: skip
+                            tuple(bound), tuple(solid), ratio, outside,
+                            ratio <= tolerance and com_ok, desc)  # fmt: skip
 
 
 def check_urdf(path: str | os.PathLike, tolerance: float = TOLERANCE) -> PlausibilityReport:
@@ -199,13 +232,17 @@ def check_mjcf(path: str | os.PathLike, tolerance: float = TOLERANCE) -> Plausib
     Raises:
         ModelFileError: Missing, malformed or not compiling.
     """
-    import mujoco
-
     from ..models import load_mujoco_xml
 
     if not tolerance > 0:
         raise ParameterError("tolerance", tolerance, "> 0")
-    mm = load_mujoco_xml(path)
+    return check_mj_model(load_mujoco_xml(path), str(path), tolerance)
+
+
+def check_mj_model(mm, source: str, tolerance: float = TOLERANCE) -> PlausibilityReport:
+    """Check every body of a compiled ``mujoco.MjModel`` (see :func:`check_mjcf`)."""
+    import mujoco
+
     kinds = {int(mujoco.mjtGeom.mjGEOM_BOX): "box", int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere",
              int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder",
              int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule",
@@ -245,7 +282,7 @@ def check_mjcf(path: str | os.PathLike, tolerance: float = TOLERANCE) -> Plausib
         inertia = rot @ np.diag(mm.body_inertia[b]) @ rot.T
         bodies.append(judge_body(name, mass, np.asarray(mm.body_ipos[b]), inertia, meshes,
                                  tolerance))  # fmt: skip
-    return PlausibilityReport(str(path), tuple(bodies), tuple(skipped), tolerance)
+    return PlausibilityReport(source, tuple(bodies), tuple(skipped), tolerance)
 
 
 def _quat_matrix(quat: np.ndarray) -> np.ndarray:

@@ -161,6 +161,9 @@ class ValidationReport:
         matching: How joints and frames were matched, one line each.
         notes: Remarks that do not fail the validation (e.g. what was excluded and why).
         timings: Wall time per stage [s].
+        plausibility: Bodies of the compiled MJCF whose inertia or centre of mass their
+            geometry cannot hold (:mod:`pacro.validate.plausibility`), one line each. They do
+            not fail the comparison: two files can agree on an impossible body.
     """
 
     urdf: str
@@ -174,6 +177,7 @@ class ValidationReport:
     timings: dict[str, float]
     discrepancies: tuple[Finding, ...] = ()
     matching: tuple[str, ...] = ()
+    plausibility: tuple[str, ...] = ()
 
     @property
     def passed(self) -> bool:
