@@ -229,3 +229,21 @@ class ViewerBindError(InputError):
         self.host = host
         self.problem = problem
         super().__init__(f"web viewer on {host}: {problem}")
+
+
+class MixedVersionError(InputError):
+    """A sweep would add records to a folder whose records another code version made.
+
+    Attributes:
+        folder: The sweep folder.
+        current: This code's fingerprint.
+        others: The folder's other fingerprints, with their record counts.
+    """
+
+    def __init__(self, folder: str, current: str, others: dict[str, int]) -> None:
+        self.folder = folder
+        self.current = current
+        self.others = dict(others)
+        found = ", ".join(f"{k} ({n} records)" for k, n in sorted(self.others.items()))
+        super().__init__(f"{folder} holds records of other code versions ({found}; this code: "
+                         f"{current}): use a new folder, or --allow-mixed to add to it anyway")

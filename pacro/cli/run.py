@@ -153,12 +153,15 @@ def _execute(task, **o: Any) -> None:
         return
     if out_dir is not None:
         check_writable_dir(out_dir)
+    from ..experiments import host_probe_ms
+
+    probe = host_probe_ms() if out_dir is not None else None
     result = run(task, settings)
     click.echo(format_summary(result))
     if out_dir is not None:
         from ..viz import render_run, write_run_page
 
-        for path in save_run(result, out_dir, plots=not o["no_plots"]):
+        for path in save_run(result, out_dir, plots=not o["no_plots"], host_probe_ms=probe):
             click.echo(f"wrote {path}")
         if video:
             click.echo(f"wrote {render_run(out_dir)}")

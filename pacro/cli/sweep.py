@@ -92,6 +92,8 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--scheduler", default=None,
                      help="Dask scheduler address (e.g. tcp://host:8786) instead of local."),
         click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed."),
+        click.option("--allow-mixed", is_flag=True,
+                     help="Add records to a folder that holds records of another code version."),
         click.option("--save-runs", is_flag=True,
                      help="Also keep each run's folder (runs/KEY) with a page the report links."),
         click.option("--progress/--no-progress", default=True, show_default=True,
@@ -116,7 +118,8 @@ def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
     }
 
 
-_NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed", "save_runs")  # where, not what
+# where and how, not what
+_NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed", "save_runs", "allow_mixed")
 
 
 def _command_line() -> str:
@@ -156,7 +159,7 @@ def _run(specs: list, o: dict[str, Any]) -> None:
     if o["workers"] is not None and o["scheduler"] is not None:
         raise click.UsageError("give --workers or --scheduler, not both")
     store = ResultStore(o["out_dir"])
-    plan = plan_sweep(specs, store, o["retry_failed"])
+    plan = plan_sweep(specs, store, o["retry_failed"], o["allow_mixed"])
     executor = DaskExecutor(o["scheduler"]) if o["scheduler"] else LocalExecutor(o["workers"])
     where = o["scheduler"] or f"{executor.workers} local worker(s)"
     click.echo(f"{len(plan.specs)} runs, {plan.skipped} already recorded, "

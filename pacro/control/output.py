@@ -32,19 +32,28 @@ def _finite(obj):
     return obj
 
 
-def save_run(result: RunResult, out_dir: str | Path, plots: bool = True) -> list[Path]:
+def save_run(result: RunResult, out_dir: str | Path, plots: bool = True,
+             host_probe_ms: float | None = None) -> list[Path]:  # fmt: skip
     """Write ``summary.json``, ``run.npz`` and (optionally) the plots into ``out_dir``.
 
     ``run.npz`` holds t, q, v, tau (arm torques applied at each MuJoCo step), tip, tip_target,
     angle_deg, pivot, the controller's per-solve times and iterations, and the preplanned tip
     trajectory (PMPC): enough to replay and check the run outside pacro.
 
+    Args:
+        result: The run.
+        out_dir: The folder (created).
+        plots: Also write the PNG plots.
+        host_probe_ms: The host's speed just before the run
+            (:func:`pacro.experiments.host_probe_ms`), recorded in ``summary.json``.
+
     Returns:
         The files written.
     """
     out = Path(out_dir)
     rec = result.record
-    summary = _finite(json.loads(json.dumps(result.summary(), default=_json_default)))
+    summary = _finite(json.loads(json.dumps({**result.summary(), "host_probe_ms": host_probe_ms},
+                                            default=_json_default)))  # fmt: skip
     written = [out / "summary.json", out / "run.npz"]
     write_atomic(written[0], json.dumps(summary, indent=2) + "\n")
     arrays = {

@@ -10,6 +10,7 @@ from dataclasses import asdict, dataclass, field, replace
 import numpy as np
 
 from .._numbers import is_finite
+from .._provenance import provenance
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
@@ -124,6 +125,7 @@ class RunResult:
             "wall_time_s": self.wall_time_s,
             "settings": asdict(self.settings),
             "torque_limits": list(self.torque_limits),
+            "provenance": provenance(),
         }
 
 

@@ -11,6 +11,7 @@ from typing import Any
 
 import numpy as np
 
+from .._provenance import provenance
 from .grid import RunSpec
 from .probe import host_probe_ms
 
@@ -64,10 +65,10 @@ def ok_record(spec: RunSpec, summary: dict, host_probe: float | None = None) -> 
 
 def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None,
                   host_probe: float | None = None) -> dict:  # fmt: skip
-    """The record of a run that raised or whose worker died."""
+    """The record of a run that raised or whose worker died (with this code's provenance)."""
     return {**spec.grid_keys(), "key": spec.key, "label": spec.label, "status": "failed",
             "error": error, "fell": None, "wall_time_s": wall_time_s,
-            "host_probe_ms": host_probe}  # fmt: skip
+            "host_probe_ms": host_probe, **flatten({"provenance": provenance()})}  # fmt: skip
 
 
 def execute(spec: RunSpec, save_root: str | None = None) -> dict:
@@ -95,5 +96,5 @@ def execute(spec: RunSpec, save_root: str | None = None) -> dict:
         return failed_record(spec, f"{type(e).__name__}: {e}{where}",
                              time.perf_counter() - start, probe)  # fmt: skip
     if save_root is not None:
-        save_run(result, os.path.join(save_root, spec.key), plots=False)
+        save_run(result, os.path.join(save_root, spec.key), plots=False, host_probe_ms=probe)
     return ok_record(spec, result.summary(), probe)

@@ -152,6 +152,17 @@ def write_report(store: ResultStore) -> list[Path]:
         lines += ["Sweep invocations (wall time of the runs they executed):", "",
                   _markdown(pd.DataFrame(log)[["finished", "executor", "runs", "ok", "fell",
                                                "failed", "wall_time_s"]]), ""]  # fmt: skip
+    if "provenance.fingerprint" in frame.columns:
+        versions = frame.fillna({"provenance.fingerprint": "unknown"}).groupby(
+            "provenance.fingerprint", dropna=False)
+        rows = [f"{fp} ({len(g)} runs; commit "
+                f"{', '.join(sorted({str(c)[:8] for c in g.get('provenance.git_commit', [])}))})"
+                for fp, g in versions]  # fmt: skip
+    else:
+        rows = [f"unknown ({len(frame)} runs: made before records named their code version)"]
+    mixed = len(rows) > 1
+    lines += [("**Mixed code versions**: this table mixes " if mixed else "Code version: ")
+              + "; ".join(rows) + ".", ""]  # fmt: skip
     counts = frame["status"].value_counts()
     lines += [
         f"{len(frame)} runs: " + ", ".join(f"{counts.get(s, 0)} {s}" for s in

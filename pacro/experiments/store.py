@@ -69,6 +69,21 @@ class ResultStore:
         except (OSError, ValueError, KeyError):
             return None
 
+    def fingerprints(self) -> dict[str, int]:
+        """Code fingerprints of the records, with how many records each.
+
+        ``"unknown"``: records made before records carried their code version.
+        """
+        counts: dict[str, int] = {}
+        for f in sorted(self.records_dir.glob("*.json")) if self.records_dir.is_dir() else ():
+            try:
+                record = json.loads(f.read_text())
+            except (OSError, ValueError):
+                continue
+            key = record.get("provenance.fingerprint") or "unknown"
+            counts[key] = counts.get(key, 0) + 1
+        return counts
+
     def pending(self, specs: Iterable[RunSpec], retry_failed: bool = False) -> list[RunSpec]:
         """The runs still to do: no record yet (or a failed one, with ``retry_failed``)."""
         out = []

@@ -5,6 +5,8 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 
+from .._provenance import provenance
+from ..exceptions import MixedVersionError
 from .executors import Executor, RunFn
 from .grid import RunSpec
 from .record import execute
@@ -29,11 +31,28 @@ class SweepPlan:
         return len(self.specs) - len(self.pending)
 
 
-def plan_sweep(specs: Sequence[RunSpec], store: ResultStore,
-               retry_failed: bool = False) -> SweepPlan:  # fmt: skip
-    """Check the folder is writable and find the runs still to do (resume)."""
+def plan_sweep(specs: Sequence[RunSpec], store: ResultStore, retry_failed: bool = False,
+               allow_mixed: bool = False) -> SweepPlan:  # fmt: skip
+    """Check the folder is writable and find the runs still to do (resume).
+
+    Args:
+        specs: Every run of the grid.
+        store: The sweep folder.
+        retry_failed: Run again the runs recorded as ``failed``.
+        allow_mixed: Add records to a folder whose records another code version made.
+
+    Raises:
+        OutputError: The folder cannot be written.
+        MixedVersionError: There are runs to do and the folder's records were made by code
+            of another fingerprint (``allow_mixed`` not given).
+    """
     store.check_writable()
-    return SweepPlan(tuple(specs), tuple(store.pending(specs, retry_failed)))
+    plan = SweepPlan(tuple(specs), tuple(store.pending(specs, retry_failed)))
+    current = provenance()["fingerprint"]
+    others = {k: n for k, n in store.fingerprints().items() if k != current}
+    if plan.pending and others and not allow_mixed:
+        raise MixedVersionError(str(store.root), current, others)
+    return plan
 
 
 def run_sweep(plan: SweepPlan, store: ResultStore, executor: Executor,
