@@ -113,8 +113,9 @@ def test_a_dying_worker_is_recorded_and_the_sweep_goes_on(tmp_path):
 
 def test_execute_records_a_run_that_raises():
     spec = RunSpec(task="circle", plane="xz", radius=5.0, revolutions=4, duration=DURATION)
-    record = execute(spec)  # a 5 m circle: the preplan cannot follow it, or the run falls
-    assert record["status"] in ("ok", "fell", "failed")
+    record = execute(spec)  # a 5 m circle: out of reach, refused before any planning
+    assert record["status"] == "failed" and record["error"].startswith("UnreachableTargetError")
+    assert record["provenance.fingerprint"]
     assert record["key"] == spec.key and record["task"] == "circle"
     assert 0 < record["host_probe_ms"] < 1e3  # the host's speed just before the run
 

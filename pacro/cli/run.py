@@ -166,7 +166,9 @@ def _execute(task, **o: Any) -> None:
         if video:
             click.echo(f"wrote {render_run(out_dir)}")
         click.echo(f"wrote {write_run_page(out_dir)}")
-    if result.fell:
+    from ..control.outcome import FAILED_OUTCOMES
+
+    if result.outcome in FAILED_OUTCOMES:
         ctx.exit(EXIT_FAILED)
 
 

@@ -5,6 +5,7 @@ from .barriers import ActivationModelLogBarrier, LogBarrier, barrier_value
 from .budget import SolveCost
 from .metrics import SETPOINT_WINDOW, Metrics, tracking_errors
 from .mpc import MpcController, SolveStats
+from .outcome import CRASH_TILT_DEG, MISS_ERROR_M, OUTCOMES, classify
 from .output import save_run
 from .plant import PUSH_BODIES, Disturbances, PlantSettings, Push, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
@@ -41,6 +42,10 @@ __all__ = [
     "Push",
     "SensingSettings",
     "CONTROLLERS",
+    "CRASH_TILT_DEG",
+    "MISS_ERROR_M",
+    "OUTCOMES",
+    "classify",
     "FALL_ANGLE_DEG",
     "SETPOINT_WINDOW",
     "STRATEGIES",

@@ -30,6 +30,8 @@ class Metrics:
         deadline_misses: Solves slower than the control period.
         torque_rate_nm: Mean |tau[k+1] - tau[k]| per simulation step, per arm joint [N m].
         torque_saturation: Fraction of steps with the torque at its limit, per arm joint [-].
+        run_position_error_m: Mean tip error over the whole run, beside the report's window
+            [m].
     """
 
     position_error_m: float
@@ -46,6 +48,7 @@ class Metrics:
     deadline_misses: int
     torque_rate_nm: tuple[float, ...] = ()
     torque_saturation: tuple[float, ...] = ()
+    run_position_error_m: float = math.nan
 
 
 def tracking_errors(tip: np.ndarray, target: np.ndarray, angle_deg: np.ndarray, kind: str,

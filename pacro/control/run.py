@@ -15,6 +15,7 @@ from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetErro
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
 from .mpc import MpcController
+from .outcome import classify
 from .plant import Disturbances, PlantSettings, SensingSettings
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings
@@ -107,6 +108,12 @@ class RunResult:
         return not self.fell
 
     @property
+    def outcome(self) -> str:
+        """How the run ended (:func:`pacro.control.outcome.classify`)."""
+        m = self.metrics
+        return classify(self.fell, self.task.kind, m.angle_error_deg, m.position_error_m)
+
+    @property
     def config(self) -> RunSettings:
         """Alias of :attr:`settings`."""
         return self.settings
@@ -119,6 +126,7 @@ class RunResult:
             "task_settings": {k: v for k, v in asdict(self.task).items() if k != "kind"},
             **m,
             "fell": self.fell,
+            "outcome": self.outcome,
             "reason": self.reason,
             "preplan_time_s": self.preplan_time_s,
             "simulated_time_s": float(self.record.t.size * self.settings.mpc.sim_dt),
@@ -342,8 +350,9 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
+    whole, _, _ = tracking_errors(record.tip, record.tip_target, record.angle_deg, "path")
     metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
-                      torque_saturation=saturation)  # fmt: skip
+                      torque_saturation=saturation, run_position_error_m=whole)  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

@@ -16,6 +16,7 @@ import pandas as pd
 
 from .._io import write_atomic
 from ..exceptions import OutputError
+from .outcomes import outcomes
 from .store import ResultStore
 
 REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [deg], solver [s]
@@ -62,7 +63,7 @@ def load_all(root: str | Path) -> pd.DataFrame:
 
 
 def _summary(frame: pd.DataFrame, by: list[str]) -> pd.DataFrame:
-    marked = frame.assign(fell_=frame["status"] == "fell",
+    marked = frame.assign(fell_=outcomes(frame) == "fell",
                           err=frame["position_error_m"].where(frame["status"] == "ok"))
     return marked.groupby(by, sort=True).agg(
         runs=("key", "size"), falls=("fell_", "sum"), median_error_m=("err", "median")

@@ -14,6 +14,7 @@ import pandas as pd
 
 from .._io import write_atomic
 from ..exceptions import OutputError
+from .outcomes import outcomes
 from .store import ResultStore
 
 CELL = ["controller", "configuration", "horizon", "factor"]
@@ -74,16 +75,24 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     both = merged[merged["_merge"] == "both"]
     if both.empty:
         raise OutputError(str(folder_b), f"no run in common with {folder_a}")
-    fa, fb = both["status_a"] != "ok", both["status_b"] != "ok"
+    # One rule (pacro.control.outcome): a fall is a fall; a failed run is counted apart.
+    oa = outcomes(both.rename(columns=lambda c: c.removesuffix("_a")))
+    ob = outcomes(both.rename(columns=lambda c: c.removesuffix("_b")))
+    fa, fb = oa == "fell", ob == "fell"
     marked = both.assign(fa=fa, fb=fb, a_only=fa & ~fb, b_only=fb & ~fa,
+                         ca=oa == "crashed", cb=ob == "crashed",
+                         xa=oa == "failed", xb=ob == "failed",
                          missed=both["deadline_misses_a"] > 0)  # fmt: skip
     cells = marked.groupby(CELL, sort=True).agg(
         runs=("fa", "size"), falls_a=("fa", "sum"), falls_b=("fb", "sum"),
+        crashes_a=("ca", "sum"), crashes_b=("cb", "sum"),
+        failed_a=("xa", "sum"), failed_b=("xb", "sum"),
         a_only=("a_only", "sum"), b_only=("b_only", "sum"),
         misses_a=("deadline_misses_a", "sum"), runs_missing_a=("missed", "sum"),
         solver_a_s=("solver_time_s_a", "sum"), solver_b_s=("solver_time_s_b", "sum"),
     ).reset_index()  # fmt: skip
-    ints = ["falls_a", "falls_b", "a_only", "b_only", "misses_a", "runs_missing_a"]
+    ints = ["falls_a", "falls_b", "crashes_a", "crashes_b", "failed_a", "failed_b", "a_only",
+            "b_only", "misses_a", "runs_missing_a"]
     cells = cells.astype(dict.fromkeys(ints, int))
     probe = (pd.to_numeric(both["probe_a"], errors="coerce") if "probe_a" in both
              else pd.Series(float("nan"), index=both.index))  # fmt: skip
@@ -109,8 +118,10 @@ def comparison_markdown(c: Comparison, command: str = "") -> str:
              f"# {a} against {b}, cell by cell", "",
              f"{c.runs} runs matched ({c.unmatched} unmatched).", "",
              f"- Falls: {a} {int(t['falls_a'].sum())}, {b} {int(t['falls_b'].sum())}; "
-             f"{a} falls where {b} balances in {int(t['a_only'].sum())} runs, the reverse in "
-             f"{int(t['b_only'].sum())}.",
+             f"{a} falls where {b} does not in {int(t['a_only'].sum())} runs, the reverse in "
+             f"{int(t['b_only'].sum())}. Crashes (setpoints, mean tilt above 10 deg): {a} "
+             f"{int(t['crashes_a'].sum())}, {b} {int(t['crashes_b'].sum())}; failed runs: {a} "
+             f"{int(t['failed_a'].sum())}, {b} {int(t['failed_b'].sum())}.",
              f"- Cells where {a} falls more often than {b}: {len(c.worse_cells)} of {len(t)}"
              + (": " + ", ".join(f"{r.controller} {r.configuration} H {r.horizon} f {r.factor} "
                                  f"({r.falls_a} vs {r.falls_b})"

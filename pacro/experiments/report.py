@@ -11,6 +11,7 @@ import pandas as pd
 from .._io import write_atomic
 from ..models import CONFIGURATIONS
 from .grid import REPORT_SETPOINTS
+from .outcomes import outcomes
 from .store import ResultStore
 
 GROUP = ["controller", "strategy", "preset", "beta"]
@@ -26,22 +27,29 @@ def _balanced(frame: pd.DataFrame) -> pd.DataFrame:
 
 
 def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame:
-    """Per cell: runs, falls, failures, mean errors of the runs that balanced, solver time.
+    """Per cell: runs, outcomes, mean errors of the runs that did not fall, solver time.
+
+    Outcomes (falls, crashes, misses, failures) follow :mod:`pacro.control.outcome`.
 
     Args:
         frame: Sweep records.
         by: Grouping columns (default: :data:`GROUP` + :data:`CELL`).
     """
     by = by or GROUP + CELL
+    outcome = outcomes(frame)
     g = frame.assign(
-        fell_=frame["status"] == "fell",
-        failed_=frame["status"] == "failed",
+        fell_=outcome == "fell",
+        crashed_=outcome == "crashed",
+        missed_=outcome == "missed",
+        failed_=outcome == "failed",
         pos_ok=frame["position_error_m"].where(frame["status"] == "ok"),
         ang_ok=frame["angle_error_deg"].where(frame["status"] == "ok"),
     ).groupby(by, dropna=False, sort=True)
     return g.agg(
         runs=("key", "size"),
         falls=("fell_", "sum"),
+        crashed=("crashed_", "sum"),
+        missed=("missed_", "sum"),
         failed=("failed_", "sum"),
         position_error_m=("pos_ok", "mean"),
         angle_error_deg=("ang_ok", "mean"),
@@ -53,7 +61,7 @@ def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame
 
 def falls_table(frame: pd.DataFrame) -> pd.DataFrame:
     """Falls per report cell (rows) and controller/strategy/preset/beta (columns)."""
-    marked = frame.assign(falls=(frame["status"] == "fell").astype(int))
+    marked = frame.assign(falls=(outcomes(frame) == "fell").astype(int))
     table = marked.pivot_table(index=CELL, columns=GROUP, values="falls", aggfunc="sum",
                                fill_value=0, margins=True, margins_name="total")  # fmt: skip
     table.columns = [" ".join(str(c) for c in col) if isinstance(col, tuple) else str(col)
