@@ -58,3 +58,46 @@ def test_exit_codes_follow_the_outcome(monkeypatch, forced, code):
                                        "0.05"])  # fmt: skip
     assert result.exit_code == code, result.output
     assert f"outcome                       {forced}" in result.output
+
+
+def test_setpoints_step_along_any_unit_vector():
+    import numpy as np
+
+    from pacro.control import setpoint
+    from pacro.exceptions import ParameterError, UnknownNameError
+
+    p0 = np.array([0.1, 0.2, 0.3])
+    along = setpoint(p0, "0.6/0.0/0.8", 0.1, 1, 0.01, 0.002).p[-1]
+    np.testing.assert_allclose(along, p0 + [0.06, 0.0, 0.08])
+    np.testing.assert_array_equal(setpoint(p0, "z", 0.1, -1, 0.01, 0.002).p[-1],
+                                  p0 + [0.0, 0.0, -0.1])  # the report's axes, exactly
+    with pytest.raises(ParameterError, match="unit vector"):
+        setpoint(p0, "1/1/0", 0.1, 1, 0.01, 0.002)
+    with pytest.raises(UnknownNameError, match="ux/uy/uz"):
+        setpoint(p0, "up", 0.1, 1, 0.01, 0.002)
+
+
+def test_the_holdout_grid_is_seeded_and_has_its_size():
+    import numpy as np
+
+    from pacro.experiments import setpoint_grid
+    from pacro.experiments.grid import holdout_setpoints
+
+    tasks = holdout_setpoints()
+    assert tasks == holdout_setpoints() and len(tasks) == 18
+    assert tasks != holdout_setpoints(seed=1)
+    for d, dist, o in tasks:
+        assert abs(np.linalg.norm([float(v) for v in d.split("/")]) - 1) < 1e-5
+        assert 0.03 <= dist <= 0.18 and o == 1
+    grid = setpoint_grid(controllers=("mpc", "pmpc"), tasks=tasks, horizons=(10, 20),
+                         factors=(2, 4))  # fmt: skip
+    assert len(grid) == 576 and len({s.key for s in grid}) == 576
+
+
+def test_cli_holdout_grid_and_vector_tasks(tmp_path):
+    both = CliRunner().invoke(main, ["sweep", "setpoints", "--grid", "holdout", "--task",
+                                     "x,0.1,-1", "--out", str(tmp_path / "o")])  # fmt: skip
+    assert both.exit_code == 2 and "not both" in both.output
+    bad = CliRunner().invoke(main, ["sweep", "setpoints", "--task", "1/1/0,0.1,1", "--out",
+                                    str(tmp_path / "o")])  # fmt: skip
+    assert bad.exit_code == 2 and "unit vector" in bad.output

@@ -55,13 +55,17 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
     for value in values:
         parts = [p.strip() for p in value.split(",")]
         try:
+            from ..control.trajectories import direction_vector
+
             d, dist, o = parts[0], float(parts[1]), int(parts[2])
-            if len(parts) != 3 or d not in ("x", "y", "z") or o not in (-1, 1) or not dist > 0:
+            direction_vector(d)
+            if len(parts) != 3 or o not in (-1, 1) or not dist > 0:
                 raise ValueError
-        except (ValueError, IndexError):
+        except (ValueError, IndexError, KeyError):
             raise click.BadParameter(f"{value!r}: give DIRECTION,DISTANCE,ORIENTATION, e.g. "
-                                     "x,0.1,-1 (direction x|y|z, distance > 0 m, orientation "
-                                     "-1|1)", param_hint="--task") from None  # fmt: skip
+                                     "x,0.1,-1 (direction x|y|z or a unit vector ux/uy/uz, "
+                                     "distance > 0 m, orientation -1|1)",
+                                     param_hint="--task") from None  # fmt: skip
         out.append((d, dist, o))
     return out
 
@@ -211,20 +215,33 @@ def sweep() -> None:
 @sweep.command("setpoints")
 @click.option("--task", "tasks", multiple=True, metavar="D,DIST,O",
               help="Setpoint (repeatable), e.g. x,0.1,-1 [default: the report's 18].")
-@click.option("--horizon", "horizons", default="5,10,20", show_default=True,
-              help="List of MPC horizons H.")
-@click.option("--factor", "factors", default="1,2,4", show_default=True,
-              help="List of integration factors f.")
+@click.option("--horizon", "horizons", default=None,
+              help="List of MPC horizons H [default: 5,10,20; holdout: 10,20].")
+@click.option("--factor", "factors", default=None,
+              help="List of integration factors f [default: 1,2,4; holdout: 2,4].")
+@click.option("--grid", type=click.Choice(["report", "holdout"]), default="report",
+              show_default=True,
+              help="report: its 18 setpoints; holdout: 18 seeded random ones no rule was tuned "
+                   "on (directions on the sphere, 0.03-0.18 m).")
 @_common
 @_handle_errors
-def sweep_setpoints(tasks: tuple[str, ...], horizons: str, factors: str, **o: Any) -> None:
+def sweep_setpoints(tasks: tuple[str, ...], horizons: str | None, factors: str | None,
+                    grid: str, **o: Any) -> None:  # fmt: skip
     """Setpoint grid (report experiment 1: 4 configurations x 18 tasks x H x f)."""
     from ..experiments import REPORT_SETPOINTS, setpoint_grid
+    from ..experiments.grid import HOLDOUT_FACTORS, HOLDOUT_HORIZONS, holdout_setpoints
 
+    holdout = grid == "holdout"
+    if holdout and tasks:
+        raise click.UsageError("give --task or --grid holdout, not both")
+    default_h, default_f = ((",".join(map(str, HOLDOUT_HORIZONS)),
+                             ",".join(map(str, HOLDOUT_FACTORS))) if holdout
+                            else ("5,10,20", "1,2,4"))  # fmt: skip
     specs = setpoint_grid(
-        tasks=_setpoints(tasks) if tasks else REPORT_SETPOINTS,
-        horizons=_numbers(horizons, "--horizon", int, 1),
-        factors=_numbers(factors, "--factor", int, 1),
+        tasks=_setpoints(tasks) if tasks else holdout_setpoints() if holdout
+        else REPORT_SETPOINTS,
+        horizons=_numbers(horizons or default_h, "--horizon", int, 1),
+        factors=_numbers(factors or default_f, "--factor", int, 1),
         **_common_lists(o),
     )
     _run(specs, o)

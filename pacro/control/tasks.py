@@ -15,7 +15,7 @@ class SetpointTask:
     """The report's setpoint reach (direction, distance, orientation) from the initial tip.
 
     Attributes:
-        direction: ``"x"``, ``"y"`` or ``"z"``.
+        direction: ``"x"``, ``"y"``, ``"z"`` or a unit vector ``"ux/uy/uz"``.
         distance: Step length [m].
         orientation: -1 or +1.
     """

@@ -15,6 +15,29 @@ from .._numbers import is_finite
 from ..exceptions import ParameterError, TrajectoryFileError, UnknownNameError
 
 DIRECTIONS = {"x": 0, "y": 1, "z": 2}
+"""World axes a setpoint can step along; any unit vector can be written ``"ux/uy/uz"``."""
+
+
+def direction_vector(direction: str) -> np.ndarray:
+    """The unit vector of a setpoint direction: ``x``, ``y``, ``z`` or ``"ux/uy/uz"``.
+
+    Raises:
+        UnknownNameError: Neither an axis nor three numbers.
+        ParameterError: Three numbers that are not a unit vector (to 1e-5).
+    """
+    if direction in DIRECTIONS:
+        unit = np.zeros(3)
+        unit[DIRECTIONS[direction]] = 1.0
+        return unit
+    try:
+        unit = np.array([float(v) for v in str(direction).split("/")])
+    except ValueError:
+        unit = np.zeros(0)
+    if unit.shape != (3,):
+        raise UnknownNameError("direction", str(direction), [*DIRECTIONS, "ux/uy/uz"])
+    if not (np.all(np.isfinite(unit)) and abs(np.linalg.norm(unit) - 1.0) <= 1e-5):
+        raise ParameterError("direction", direction, "a unit vector ux/uy/uz (norm 1)")
+    return unit / np.linalg.norm(unit)
 PLANES = ("xz", "xy", "yz")
 
 
@@ -116,16 +139,22 @@ def setpoint(
     duration: float = 6.0,
     dt: float = 0.002,
 ) -> Trajectory:
-    """A step of ``orientation * distance`` along ``direction`` from the initial tip ``p0``."""
-    if direction not in DIRECTIONS:
-        raise UnknownNameError("direction", direction, DIRECTIONS)
+    """A step of ``orientation * distance`` along ``direction`` from the initial tip ``p0``.
+
+    ``direction`` is a world axis (``x``, ``y``, ``z``: only that coordinate changes) or a unit
+    vector ``"ux/uy/uz"``.
+    """
+    unit = direction_vector(direction)
     if orientation not in (-1, 1):
         raise ParameterError("orientation", orientation, "-1 or 1")
     if not (is_finite(distance) and distance >= 0):
         raise ParameterError("distance", distance, "a finite number >= 0 [m]")
     t = _grid(duration, dt)
     target = np.asarray(p0, dtype=float).copy()
-    target[DIRECTIONS[direction]] += orientation * distance
+    if direction in DIRECTIONS:  # exactly the report's: one coordinate changes
+        target[DIRECTIONS[direction]] += orientation * distance
+    else:
+        target += orientation * distance * unit
     name = f"setpoint ({direction}, {distance:g}, {orientation:+d})"
     return Trajectory(name, t, np.tile(target, (t.size, 1)), "setpoint")  # fmt: skip
 

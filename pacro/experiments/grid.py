@@ -8,6 +8,8 @@ import json
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 
+import numpy as np
+
 from .._numbers import is_finite
 from ..control import (
     CONTROLLERS,
@@ -36,6 +38,28 @@ REPORT_SETPOINTS: tuple[tuple[str, float, int], ...] = tuple(
     (d, dist, o) for d in ("x", "y", "z") for dist in (0.05, 0.1, 0.15) for o in (-1, 1)
 )
 """The report's 18 setpoint reaches (direction, distance [m], orientation)."""
+
+HOLDOUT_SEED = 0
+"""Seed of the held-out setpoints (:func:`holdout_setpoints`)."""
+HOLDOUT_HORIZONS: tuple[int, ...] = (10, 20)
+HOLDOUT_FACTORS: tuple[int, ...] = (2, 4)
+
+
+def holdout_setpoints(n: int = 18, seed: int = HOLDOUT_SEED) -> list[tuple[str, float, int]]:
+    """``n`` seeded setpoints no rule was tuned on (the held-out grid's).
+
+    Directions uniform on the sphere, distances uniform in [0.03, 0.18] m, written
+    ``("ux/uy/uz", distance, +1)`` with 6 and 4 decimals.
+    """
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n):
+        v = rng.normal(size=3)
+        v /= np.linalg.norm(v)
+        distance = round(float(rng.uniform(0.03, 0.18)), 4)
+        out.append(("/".join(f"{c:.6f}" for c in v), distance, 1))
+    return out
+
 REPORT_HORIZONS: tuple[int, ...] = (5, 10, 20)
 REPORT_FACTORS: tuple[int, ...] = (1, 2, 4)
 
@@ -60,7 +84,7 @@ class RunSpec:
         factor: Integration factor f (node dt = f x 2 ms).
         beta: PMPC: scale of the preplanned angle bound [-].
         duration: Simulated time [s].
-        direction: Setpoint: ``"x"``, ``"y"`` or ``"z"``.
+        direction: Setpoint: ``"x"``, ``"y"``, ``"z"`` or a unit vector ``"ux/uy/uz"``.
         distance: Setpoint: step length [m].
         orientation: Setpoint: -1 or +1.
         plane: Path: plane of the figure.
