@@ -18,9 +18,14 @@ declare -A SWEEPS=(
   [exp1_mpc_baseline_default]="setpoints --controller mpc --strategy baseline --out $R/exp1_mpc_baseline_default"
   [exp1_pmpc_baseline_default]="setpoints --controller pmpc --strategy baseline --out $R/exp1_pmpc_baseline_default"
   [robustness]="robustness --out benchmarks/results/robustness"
+  # The held-out grid (18 seeded random setpoints, H 10/20, f 2/4, MPC and PMPC), both
+  # strategies under the same protocol: one run at a time on the last core.
+  [holdout_fast]="setpoints --grid holdout --controller mpc,pmpc --workers 1 --out $R/holdout_fast"
+  [holdout_baseline]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --workers 1 --out $R/holdout_baseline"
 )
 ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default paths beta_pmpc exp1_mpc_fast_report
-       exp1_mpc_baseline_default exp1_pmpc_baseline_default robustness)
+       exp1_mpc_baseline_default exp1_pmpc_baseline_default robustness holdout_fast
+       holdout_baseline)
 for name in "${@:-${ORDER[@]}}"; do
   echo "== $name: pacro sweep ${SWEEPS[$name]}" >&2
   # shellcheck disable=SC2086
@@ -33,3 +38,6 @@ for c in mpc pmpc; do
     pacro sweep compare "$R/exp1_${c}_fast_default" "$R/exp1_${c}_baseline_default"
   fi
 done
+if [ -d "$R/holdout_fast/records" ] && [ -d "$R/holdout_baseline/records" ]; then
+  pacro sweep compare "$R/holdout_fast" "$R/holdout_baseline"
+fi
