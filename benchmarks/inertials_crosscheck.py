@@ -48,7 +48,7 @@ def _pacro(q: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
     return anchors, [data.oMf[f].homogeneous.copy() for f in LINK_FRAMES]
 
 
-def _pacro_axes_fixed(q: np.ndarray) -> np.ndarray:
+def _pacro_axes(q: np.ndarray) -> np.ndarray:
     """World joint axes from pacro's model via its motion subspace."""
     data = MODEL.createData()
     full = np.zeros(MODEL.nq)
@@ -87,7 +87,7 @@ def _mjcf_rows(path: Path) -> list[dict]:
         mujoco.mj_kinematics(m, d)
         anchors, _ = _pacro(q)
         return (d.xanchor[hinges].copy(), d.xaxis[hinges].copy(), anchors,
-                _pacro_axes_fixed(q))
+                _pacro_axes(q))
 
     def register(all_lines):
         """Rigid map of the source world onto pacro's: joint axes as lines, not points (a
@@ -104,11 +104,11 @@ def _mjcf_rows(path: Path) -> list[dict]:
             den = np.where(np.abs(1 - b_**2) > 1e-9, 1 - b_**2, 1.0)
             s_ = np.where(np.abs(1 - b_**2) > 1e-9, (b_ * e - dd) / den, -dd)
             moved = src_p + s_[:, None] * src_a
+            # ... and pair it with its projection on pacro's axis.
+            along = ((moved @ r.T + t - dst_p) * dst_a).sum(1)[:, None]
+            target = dst_p + along * dst_a
             r, t, _ = _kabsch(np.vstack([moved, moved + src_a]),
-                              np.vstack([dst_p + ((moved @ r.T + t - dst_p) * dst_a).sum(1)[:,
-                                         None] * dst_a, dst_p + dst_a
-                                         + ((moved @ r.T + t - dst_p) * dst_a).sum(1)[:, None]
-                                         * dst_a]))  # fmt: skip
+                              np.vstack([target, target + dst_a]))
         p, a = src_p @ r.T + t, src_a @ r.T
         w = p - dst_p
         off_line = w - (w * dst_a).sum(1)[:, None] * dst_a

@@ -23,9 +23,9 @@ TASKS: dict[str, type] = {
 }  # fmt: skip
 """Task classes by the name a summary (``task``) or a sweep record stores."""
 
-# Request fields that left the library (ablation options) and the value that meant "off".
-_REMOVED = {"deadline_guard": False, "feedback_scaling": None, "warm_start": None,
-            "problem.torque_rate": 0.0}  # fmt: skip
+# Request fields that left the library (ablation options) and the values that meant "off".
+_REMOVED = {"deadline_guard": (False,), "feedback_scaling": (None, False),
+            "warm_start": (None, "shift"), "problem.torque_rate": (0.0,)}  # fmt: skip
 
 
 def task_from(name: str, settings: dict) -> Task:
@@ -44,7 +44,7 @@ def _legacy(settings: dict) -> RunConfig:
         if holder is None or key not in holder:
             continue
         value = holder.pop(key)
-        if value not in (off, "shift") and not (off is None and value is False):
+        if not any(value is o or (value == o and not isinstance(value, bool)) for o in off):
             raise ParameterError(f"settings.mpc.{name}", value,
                                  "off: that option was removed from pacro (an ablation's; its "
                                  "data are under benchmarks/results/ablations)")  # fmt: skip

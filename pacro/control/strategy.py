@@ -144,25 +144,23 @@ class _Common:
         cap, rule = self.iterations(request)
         if request.max_iterations is not None:
             cap, rule = request.max_iterations, "given"
-        tail = self.tail_nodes(request, controller, setpoint)
+        warm = _pick(request.warm_regularization, self.warm_regularization())
+        # Without warm regularisation there is nothing to decay.
+        decay = _pick(request.regularization_decay, self.decay(controller, cap)) if warm else 1.0
         solver = SolverSettings(
             max_iterations=cap,
             iterations_rule=rule,
             stop_threshold=_pick(request.stop_threshold, self.stop_threshold()),
-            warm_regularization=_pick(request.warm_regularization, self.warm_regularization()),
-            regularization_decay=1.0,
+            warm_regularization=warm,
+            regularization_decay=float(decay),
             warmup_iterations=request.warmup_iterations,
             line_search=_pick(request.line_search, CROCODDYL_LINE_SEARCH),
         )
-        decay = 1.0
-        if solver.warm_regularization:
-            decay = _pick(request.regularization_decay, self.decay(controller, cap))
-        solver = replace(solver, regularization_decay=float(decay))
         mpc = ControllerSettings(
             horizon=request.horizon,
             factor=request.factor,
             sim_dt=request.sim_dt,
-            tail_nodes=tail,
+            tail_nodes=self.tail_nodes(request, controller, setpoint),
             tail_factor=_pick(request.tail_factor, 2 * request.factor),
             feedback=_pick(request.feedback, self.feedback(controller, setpoint)),
             angle_beta=request.angle_beta,
