@@ -260,7 +260,8 @@ def test_report_marks_falls_and_counts_them(tmp_path):
     row = next(line for line in text.splitlines() if line.startswith("| rotated") and
                "0.001" in line)  # fmt: skip
     cells = [c.strip() for c in row.strip("|").split("|")]
-    assert cells[3:6] == ["2", "1", "0"]  # runs, falls, failed
+    # runs, P(fall) with its Wilson interval (1 of 2: 0.0945 to 0.9055), falls
+    assert cells[3:6] == ["2", "0.50 [0.09, 0.91]", "1"]
     assert json.loads(store.path(specs[0]).read_text())["status"] == "ok"
     assert os.path.getsize(tmp_path / "results.parquet") > 0
 

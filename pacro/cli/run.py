@@ -15,7 +15,7 @@ from ._run_options import plant_options, run_extras
 
 def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the run commands."""
-    from ..control import CONTROLLERS, STRATEGIES
+    from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
     from ..models import CONFIGURATIONS
 
     opts = [
@@ -31,6 +31,13 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="Integration factor f (node dt = f x 2 ms)."),
         click.option("--strategy", type=click.Choice(STRATEGIES), default="fast",
                      show_default=True, help="fast: pacro's; baseline: the report's solving."),
+        click.option("--beta", type=click.FloatRange(min=0, min_open=True), default=1.0,
+                     show_default=True,
+                     help="PMPC: scale of the plan's tilt that bounds the online tilt."),
+        click.option("--pmpc-formulation", type=click.Choice(PMPC_FORMULATIONS),
+                     default="pacro", show_default=True,
+                     help="PMPC's tilt costs: pacro (upright cost, terminal pull, barrier) or "
+                          "report (only the clipped barrier at beta x the plan's tilt)."),
         click.option("--max-iterations", type=click.IntRange(min=1), default=None,
                      help="Solver iterations per control step (default: the strategy's)."),
         click.option("--deadline-budget/--no-deadline-budget", default=True,
@@ -58,7 +65,8 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
 
 
 # Options whose change makes the strategy resolve the run again.
-_RESOLVING = ("controller", "horizon", "factor", "strategy", "deadline_budget")
+_RESOLVING = ("controller", "horizon", "factor", "strategy", "deadline_budget", "beta",
+              "pmpc_formulation")
 _RUN_LEVEL = {"configuration": "configuration", "preset": "preset", "duration": "duration",
               "fall_angle": "fall_angle_deg"}  # fmt: skip
 
@@ -86,7 +94,8 @@ def _request(o: dict[str, Any], settings=None):
         "model": settings.model, "plant": settings.plant, "sensing": settings.sensing,
         "disturbances": settings.disturbances}  # fmt: skip
     mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
-                      max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"])
+                      max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"],
+                      angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"])
     return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
                         "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
                         **run_extras(o), **base}, controller=o["controller"], mpc=mpc)
@@ -118,7 +127,8 @@ def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
         mpc = settings.mpc
         for opt, value in (("horizon", mpc.horizon), ("factor", mpc.factor),
                            ("strategy", settings.strategy),
-                           ("controller", settings.controller)):  # fmt: skip
+                           ("controller", settings.controller), ("beta", mpc.angle_beta),
+                           ("pmpc_formulation", mpc.pmpc_formulation)):  # fmt: skip
             if opt not in given:
                 o[opt] = value
         if "max_iterations" not in given:

@@ -72,7 +72,7 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
 
 def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the sweep commands."""
-    from ..control import CONTROLLERS, STRATEGIES
+    from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
     from ..models import PRESETS, REPORT_CONFIGURATIONS
 
     opts = [
@@ -86,6 +86,11 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
                      help=f"List of {', '.join(PRESETS)}."),
         click.option("--beta", "betas", default="1.0", show_default=True,
                      help="PMPC: list of angle-bound scales."),
+        click.option("--pmpc-formulation", "formulations", default="pacro", show_default=True,
+                     help=f"PMPC: list of tilt formulations ({', '.join(PMPC_FORMULATIONS)})."),
+        click.option("--replicas", type=click.IntRange(min=0), default=0, show_default=True,
+                     help="Run each point K times with seeded 1e-6 rad joint-reading noise "
+                          "(seeds 0..K-1; 0: once, exact state)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time of each run [s]."),
         click.option("--out", "out_dir", required=True,
@@ -109,7 +114,7 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
 
 
 def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
-    from ..control import CONTROLLERS, STRATEGIES
+    from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
     from ..models import CONFIGURATIONS, PRESETS
 
     return {
@@ -118,6 +123,8 @@ def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
         "strategies": _choices(o["strategies"], "--strategy", STRATEGIES),
         "presets": _choices(o["presets"], "--preset", PRESETS),
         "betas": _numbers(o["betas"], "--beta", float, 0.0, exclusive=True),
+        "formulations": _choices(o["formulations"], "--pmpc-formulation", PMPC_FORMULATIONS),
+        "replicas": o["replicas"],
         "duration": o["duration"],
     }
 
@@ -221,15 +228,16 @@ def sweep() -> None:
               help="List of integration factors f [default: 1,2,4; holdout: 2,4].")
 @click.option("--grid", type=click.Choice(["report", "holdout"]), default="report",
               show_default=True,
-              help="report: its 18 setpoints; holdout: 18 seeded random ones no rule was tuned "
-                   "on (directions on the sphere, 0.03-0.18 m).")
+              help="report: its 18 setpoints; holdout: per configuration 18 seeded random "
+                   "reachable ones no rule was tuned on (directions on the sphere, "
+                   "0.03-0.18 m).")
 @_common
 @_handle_errors
 def sweep_setpoints(tasks: tuple[str, ...], horizons: str | None, factors: str | None,
                     grid: str, **o: Any) -> None:  # fmt: skip
     """Setpoint grid (report experiment 1: 4 configurations x 18 tasks x H x f)."""
     from ..experiments import REPORT_SETPOINTS, setpoint_grid
-    from ..experiments.grid import HOLDOUT_FACTORS, HOLDOUT_HORIZONS, holdout_setpoints
+    from ..experiments.grid import HOLDOUT_FACTORS, HOLDOUT_HORIZONS, holdout_grid
 
     holdout = grid == "holdout"
     if holdout and tasks:
@@ -237,13 +245,11 @@ def sweep_setpoints(tasks: tuple[str, ...], horizons: str | None, factors: str |
     default_h, default_f = ((",".join(map(str, HOLDOUT_HORIZONS)),
                              ",".join(map(str, HOLDOUT_FACTORS))) if holdout
                             else ("5,10,20", "1,2,4"))  # fmt: skip
-    specs = setpoint_grid(
-        tasks=_setpoints(tasks) if tasks else holdout_setpoints() if holdout
-        else REPORT_SETPOINTS,
-        horizons=_numbers(horizons or default_h, "--horizon", int, 1),
-        factors=_numbers(factors or default_f, "--factor", int, 1),
-        **_common_lists(o),
-    )
+    grid_of = holdout_grid if holdout else functools.partial(
+        setpoint_grid, tasks=_setpoints(tasks) if tasks else REPORT_SETPOINTS)  # fmt: skip
+    specs = grid_of(horizons=_numbers(horizons or default_h, "--horizon", int, 1),
+                    factors=_numbers(factors or default_f, "--factor", int, 1),
+                    **_common_lists(o))
     _run(specs, o)
 
 

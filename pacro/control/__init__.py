@@ -21,7 +21,13 @@ from .run import (
     resolve_run,
     run,
 )
-from .settings import STRATEGIES, ControllerSettings, MpcSettings, SolverSettings
+from .settings import (
+    PMPC_FORMULATIONS,
+    STRATEGIES,
+    ControllerSettings,
+    MpcSettings,
+    SolverSettings,
+)
 from .simulation import FALL_ANGLE_DEG, SimulationRecord, pendulum_angle_deg, simulate
 from .strategy import BaselineStrategy, FastStrategy, Resolution, Strategy, get_strategy, resolve
 from .tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task
@@ -48,6 +54,7 @@ __all__ = [
     "classify",
     "FALL_ANGLE_DEG",
     "SETPOINT_WINDOW",
+    "PMPC_FORMULATIONS",
     "STRATEGIES",
     "ActivationModelLogBarrier",
     "ActuationModelSelection",

@@ -32,6 +32,12 @@ class Metrics:
         torque_saturation: Fraction of steps with the torque at its limit, per arm joint [-].
         run_position_error_m: Mean tip error over the whole run, beside the report's window
             [m].
+        plan_angle_deg: PMPC: mean tilt of the offline plan over the same window as
+            ``angle_error_deg`` (a path's tilt is part of its motion: compare the two), NaN
+            for plain MPC [deg].
+        angle_barrier_active: PMPC: share of the online solutions' running nodes where the
+            clipped angle barrier is active, i.e. the tilt beyond beta x the plan's (NaN for
+            plain MPC) [-].
     """
 
     position_error_m: float
@@ -49,6 +55,8 @@ class Metrics:
     torque_rate_nm: tuple[float, ...] = ()
     torque_saturation: tuple[float, ...] = ()
     run_position_error_m: float = math.nan
+    plan_angle_deg: float = math.nan
+    angle_barrier_active: float = math.nan
 
 
 def tracking_errors(tip: np.ndarray, target: np.ndarray, angle_deg: np.ndarray, kind: str,
@@ -111,3 +119,17 @@ def torque_metrics(tau: np.ndarray, limits: np.ndarray, rtol: float = 1e-6
     limits = np.asarray(limits, dtype=float)
     saturated = (np.abs(tau) >= limits * (1 - rtol)).mean(axis=0)
     return tuple(float(v) for v in rate), tuple(float(v) for v in saturated)
+
+
+def barrier_share(active: list[int], horizon: int) -> float:
+    """Share of running nodes with an active angle barrier over all solves (NaN if none)."""
+    return float(np.sum(active)) / (len(active) * horizon) if active else math.nan
+
+
+def window_mean(values: np.ndarray, steps: int, kind: str) -> float:
+    """Mean |value| over the evaluation window of a run of ``steps`` steps (NaN if empty)."""
+    v = np.abs(np.asarray(values, dtype=float)[:steps])
+    if v.size == 0:
+        return math.nan
+    start = max(0, v.size - SETPOINT_WINDOW) if kind == "setpoint" else 0
+    return float(v[start:].mean())

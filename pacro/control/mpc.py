@@ -23,11 +23,14 @@ class SolveStats:
         times: Wall time of each online solve [s] (reference update + solve).
         iterations: Solver iterations of each solve.
         costs: Cost after each solve.
+        barrier_active: PMPC: running nodes whose clipped angle barrier is active (the tilt
+            beyond its bound) in each solve's solution; empty for plain MPC.
     """
 
     times: list[float] = field(default_factory=list)
     iterations: list[int] = field(default_factory=list)
     costs: list[float] = field(default_factory=list)
+    barrier_active: list[int] = field(default_factory=list)
 
 
 class MpcController:
@@ -78,6 +81,10 @@ class MpcController:
             self._state_plan = np.vstack([plan, pad])[:n_total]
         dts = [k * settings.sim_dt for k in factors]
         self.problem, self.handles = factory.build(h, dts, with_angle_barrier=self.pmpc)
+        # The angle barrier's cost data of each running node, read after each solve (outside
+        # its timing): the cost is positive exactly where the tilt is beyond the bound.
+        self._barrier_data = [d.differential.costs.costs["angle_barrier"]
+                              for d in self.problem.runningDatas] if self.pmpc else []  # fmt: skip
         # Acceleration references: the plan's mean acceleration over each node (else zero).
         nv = factory.model.nv
         has_plan = self._state_plan is not None and bool(self.handles.acceleration)
@@ -190,6 +197,8 @@ class MpcController:
             self.stats.times.append(time.perf_counter() - start)
             self.stats.iterations.append(done)
             self.stats.costs.append(float(self.solver.cost))
+            if self._barrier_data:
+                self.stats.barrier_active.append(sum(d.cost > 0.0 for d in self._barrier_data))
             self._u[:] = self._u0[:N_ARM]
         elif self._feedback:
             u = self._u0 - self._gain @ (x - self._x_nominal[j])

@@ -88,7 +88,8 @@ def format_summary(result: RunResult) -> str:
         ("controller", f"{st.controller} ({st.strategy}), H={st.mpc.horizon}, "
                        f"f={st.mpc.factor}, config={st.configuration}, preset={st.preset}"),
         (f"position error ({window})", f"{m.position_error_m:.4g} m"),
-        (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"),
+        (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"
+         + ("" if math.isnan(m.plan_angle_deg) else f" (plan: {m.plan_angle_deg:.4g} deg)")),
         ("fell", f"{'YES: ' + result.reason if result.fell else 'no'}"),
         ("outcome", result.outcome),
         ("position error (whole run)", f"{m.run_position_error_m:.4g} m"),
@@ -97,6 +98,9 @@ def format_summary(result: RunResult) -> str:
          f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),
         ("iterations per solve", f"{m.iterations_mean:.2f} (at most "
                                  f"{st.mpc.solver.max_iterations})"),
+        *([("angle barrier active", f"{100 * m.angle_barrier_active:.3g} % of nodes "
+            f"(beta {st.mpc.angle_beta:g}, {st.mpc.pmpc_formulation} formulation)")]
+          if not math.isnan(m.angle_barrier_active) else []),
         ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),
         ("real-time factor", f"{m.real_time_factor:.2f}"),
         ("torque rate J1..J4", " / ".join(f"{v:.3g}" for v in m.torque_rate_nm)

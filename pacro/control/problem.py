@@ -271,14 +271,22 @@ class ProblemFactory:
         costs.addCost(
             "tip", crocoddyl.CostModelResidual(state, tip), w.terminal_tip if terminal else w.tip
         )
-        upright = crocoddyl.CostModelResidual(
-            state,
-            crocoddyl.ActivationModelWeightedQuad(
-                np.array([1.0, 1.0, w.yaw / max(w.upright, 1e-12)])
-            ),
-            self._rotation_residual(),
-        )
-        costs.addCost("upright", upright, w.terminal_upright if terminal else w.upright)
+        w_upright = w.terminal_upright if terminal else w.upright
+        if w.upright > 0:
+            upright = crocoddyl.CostModelResidual(
+                state,
+                crocoddyl.ActivationModelWeightedQuad(
+                    np.array([1.0, 1.0, w.yaw / max(w.upright, 1e-12)])
+                ),
+                self._rotation_residual(),
+            )
+            costs.addCost("upright", upright, w_upright)
+        elif w.yaw > 0 and not terminal:  # no tilt cost (PMPC's report formulation): yaw only
+            yaw = crocoddyl.CostModelResidual(
+                state, crocoddyl.ActivationModelWeightedQuad(np.array([0.0, 0.0, 1.0])),
+                self._rotation_residual(),
+            )  # fmt: skip
+            costs.addCost("yaw", yaw, w.yaw)
         xw = np.zeros(2 * nv)
         if not terminal:
             xw[:N_ARM] = w.arm_posture

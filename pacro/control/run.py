@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import math
 import os
 import time
 from dataclasses import asdict, dataclass, field, replace
@@ -13,7 +14,14 @@ from .._numbers import is_finite
 from .._provenance import provenance
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
-from .metrics import Metrics, solve_metrics, torque_metrics, tracking_errors
+from .metrics import (
+    Metrics,
+    barrier_share,
+    solve_metrics,
+    torque_metrics,
+    tracking_errors,
+    window_mean,
+)
 from .mpc import MpcController
 from .outcome import classify
 from .plant import Disturbances, PlantSettings, SensingSettings
@@ -352,7 +360,11 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
     whole, _, _ = tracking_errors(record.tip, record.tip_target, record.angle_deg, "path")
     metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
-                      torque_saturation=saturation, run_position_error_m=whole)  # fmt: skip
+                      torque_saturation=saturation, run_position_error_m=whole,
+                      plan_angle_deg=window_mean(plan.angle_deg, record.t.size, task.kind)
+                      if plan else math.nan,
+                      angle_barrier_active=barrier_share(controller.stats.barrier_active,
+                                                         config.mpc.horizon))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

@@ -19,6 +19,12 @@ from .problem import ProblemSettings
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
 """Names of the strategies (:mod:`pacro.control.strategy` says what each does)."""
 
+PMPC_FORMULATIONS: tuple[str, ...] = ("pacro", "report")
+"""PMPC's online tilt costs. ``pacro``: the quadratic upright cost (running and terminal), the
+terminal pull towards the plan and the clipped angle barrier at ``angle_beta`` x the plan's
+tilt. ``report``: the report's (Sec. V): the tilt is penalised only by that clipped barrier,
+only where it exceeds the bound (no upright cost, no terminal pull towards the plan)."""
+
 MAX_THREADS = 2
 """Most threads a run's problem is evaluated with. Two threads over the 20 nodes of the
 headline run cut its median online solve by about 15 % where the second core is free
@@ -69,6 +75,7 @@ class MpcSettings:
         line_search: Step lengths the line search tries [-].
         angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
         angle_margin: PMPC: added to the bound [rad].
+        pmpc_formulation: PMPC's tilt costs, one of :data:`PMPC_FORMULATIONS`.
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
         threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
@@ -94,12 +101,15 @@ class MpcSettings:
     line_search: tuple[float, ...] | None = None  # [-]
     angle_beta: float = 1.0  # [-]
     angle_margin: float = 0.002  # [rad]
+    pmpc_formulation: str = "pacro"
     problem: ProblemSettings | None = None
     threads: int | None = None
 
     def __post_init__(self) -> None:
         if self.strategy not in STRATEGIES:
             raise UnknownNameError("strategy", self.strategy, STRATEGIES)
+        if self.pmpc_formulation not in PMPC_FORMULATIONS:
+            raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         for name in ("horizon", "factor", "warmup_iterations"):
             _positive_int(name, getattr(self, name))
         _positive_int("max_iterations", self.max_iterations, allow_none=True)
@@ -199,7 +209,10 @@ class ControllerSettings:
         angle_beta: PMPC: scale of the preplanned angle profile bounding the tilt [-].
         angle_margin: PMPC: added to that bound [rad].
         solver: How each solve runs.
-        problem: The online problem's formulation, its cost weights included.
+        problem: The online problem's formulation, its cost weights included (the
+            ``report`` formulation's zero tilt weights among them).
+        pmpc_formulation: PMPC's tilt costs (:data:`PMPC_FORMULATIONS`; plain MPC:
+            ``"pacro"``).
     """
 
     horizon: int
@@ -212,9 +225,12 @@ class ControllerSettings:
     angle_margin: float  # [rad]
     solver: SolverSettings
     problem: ProblemSettings
+    pmpc_formulation: str = "pacro"
 
     def __post_init__(self) -> None:
         _positive_int("horizon", self.horizon)
+        if self.pmpc_formulation not in PMPC_FORMULATIONS:
+            raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         _positive_int("factor", self.factor)
         _positive_int("tail_factor", self.tail_factor)
         if not (isinstance(self.tail_nodes, int) and 0 <= self.tail_nodes < self.horizon):

@@ -105,6 +105,16 @@ def _pick(value, default):
     return default if value is None else value
 
 
+def report_pmpc_weights(weights: CostWeights) -> CostWeights:
+    """The report's PMPC online costs from ``weights``.
+
+    The tilt is bounded only by the clipped barrier at beta x the plan's tilt: no quadratic
+    upright cost, running or terminal, and no terminal pull towards the plan's state. The yaw
+    weight stays; it is not a tilt.
+    """
+    return replace(weights, upright=0.0, terminal_upright=0.0, terminal_plan=0.0)
+
+
 class _Common:
     """What both strategies share: the weights rules, the plan settings and the assembly."""
 
@@ -139,6 +149,9 @@ class _Common:
         if weights is None:  # an explicit formulation brings its own weights
             weights = problem.weights if request.problem else self.online_weights(
                 controller, setpoint)  # fmt: skip
+        formulation = request.pmpc_formulation if controller == "pmpc" else "pacro"
+        if formulation == "report":
+            weights = report_pmpc_weights(weights)
         problem = replace(problem, weights=weights,
                           threads=_pick(request.threads, available_threads()))  # fmt: skip
         cap, rule = self.iterations(request)
@@ -167,6 +180,7 @@ class _Common:
             angle_margin=request.angle_margin,
             solver=solver,
             problem=problem,
+            pmpc_formulation=formulation,
         )
         plan = plan_problem = None
         if controller == "pmpc":

@@ -15,11 +15,12 @@ import pandas as pd
 from .._io import write_atomic
 from ..exceptions import OutputError
 from .outcomes import outcomes
+from .rates import per_10k, rate_text
 from .store import ResultStore
 
 CELL = ["controller", "configuration", "horizon", "factor"]
 RUN = [*CELL, "task", "direction", "distance", "orientation", "plane", "radius", "revolutions",
-       "height", "beta", "preset"]  # fmt: skip
+       "height", "beta", "preset", "pmpc_formulation", "joint_noise", "noise_seed"]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -68,11 +69,13 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
         OutputError: A folder holds no records, or the two share no run.
     """
     a, b = ResultStore(folder_a).load(), ResultStore(folder_b).load()
+    if "solves" not in a:  # records without their solve count (hand-made)
+        a = a.assign(solves=float("nan"))
     a = a.rename(columns={"host_probe_ms": "probe_a"})
     b = b.drop(columns=["host_probe_ms"], errors="ignore")
     keys = [c for c in RUN if c in a.columns and c in b.columns]
     merged = a.merge(b, on=keys, suffixes=("_a", "_b"), how="outer", indicator=True)
-    both = merged[merged["_merge"] == "both"]
+    both = merged[merged["_merge"] == "both"].copy()  # one block: cheap to add columns to
     if both.empty:
         raise OutputError(str(folder_b), f"no run in common with {folder_a}")
     # One rule (pacro.control.outcome): a fall is a fall; a failed run is counted apart.
@@ -89,6 +92,7 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
         failed_a=("xa", "sum"), failed_b=("xb", "sum"),
         a_only=("a_only", "sum"), b_only=("b_only", "sum"),
         misses_a=("deadline_misses_a", "sum"), runs_missing_a=("missed", "sum"),
+        solves_a=("solves_a" if "solves_a" in both else "solves", "sum"),
         solver_a_s=("solver_time_s_a", "sum"), solver_b_s=("solver_time_s_b", "sum"),
     ).reset_index()  # fmt: skip
     ints = ["falls_a", "falls_b", "crashes_a", "crashes_b", "failed_a", "failed_b", "a_only",
@@ -130,16 +134,23 @@ def comparison_markdown(c: Comparison, command: str = "") -> str:
              f"- Deadline misses of {a} (solves slower than f x 2 ms) where the goal asks for "
              f"none (f >= 2, and f = 1 at H <= 10): {int(deadline['misses_a'].sum())} solves "
              f"in {int(deadline['runs_missing_a'].sum())} of {int(deadline['runs'].sum())} runs"
+             f" ({per_10k(deadline['misses_a'].sum(), deadline['solves_a'].sum()):.2g} per "
+             f"10^4 solves; all cells: {per_10k(t['misses_a'].sum(), t['solves_a'].sum()):.2g})"
              + _probe_text(c) + ".",
              f"- Total solver time: {a} {t['solver_a_s'].sum():.0f} s, {b} "
              f"{t['solver_b_s'].sum():.0f} s ({c.solver_ratio:.1f}x).", "",
+             "P(fall) and P(crash): share of the cell's runs (over every replica of a "
+             "`--replicas` grid) with its 95 % Wilson interval.", "",
              "| controller | configuration | H | f | runs | falls " + a + " | falls " + b +
+             " | P(fall) " + a + " | P(fall) " + b + " | P(crash) " + a + " | P(crash) " + b +
              " | only " + a + " falls | only " + b + " falls | deadline misses " + a +
              " (runs) | solver " + a + " [s] | solver " + b + " [s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for r in t.itertuples():
         lines.append(f"| {r.controller} | {r.configuration} | {r.horizon} | {r.factor} | "
-                     f"{r.runs} | {r.falls_a} | {r.falls_b} | {r.a_only} | {r.b_only} | "
+                     f"{r.runs} | {r.falls_a} | {r.falls_b} | {rate_text(r.falls_a, r.runs)} | "
+                     f"{rate_text(r.falls_b, r.runs)} | {rate_text(r.crashes_a, r.runs)} | "
+                     f"{rate_text(r.crashes_b, r.runs)} | {r.a_only} | {r.b_only} | "
                      f"{r.misses_a} ({r.runs_missing_a}) | {r.solver_a_s:.1f} | "
                      f"{r.solver_b_s:.1f} |")  # fmt: skip
     return "\n".join(lines).lstrip("\n") + "\n"

@@ -13,6 +13,7 @@ import numpy as np
 from .._numbers import is_finite
 from ..control import (
     CONTROLLERS,
+    PMPC_FORMULATIONS,
     STRATEGIES,
     CircleTask,
     Disturbances,
@@ -44,21 +45,73 @@ HOLDOUT_SEED = 0
 HOLDOUT_HORIZONS: tuple[int, ...] = (10, 20)
 HOLDOUT_FACTORS: tuple[int, ...] = (2, 4)
 
+REPLICA_NOISE = 1e-6
+"""Joint-reading noise of a replica (``--replicas``) [rad] (std): a draw of the run, not a
+sensor model; the controller still reads the state directly (no estimator)."""
 
-def holdout_setpoints(n: int = 18, seed: int = HOLDOUT_SEED) -> list[tuple[str, float, int]]:
+
+def _reach_check(configuration: str, preset: str) -> tuple[np.ndarray, np.ndarray, float]:
+    """Initial tip, first joint and reach [m] of a configuration (``arm_reach``)."""
+    import pinocchio as pin
+
+    from ..control.run import arm_reach
+    from ..models import get_configuration, load_pinocchio, preset_params
+
+    conf = get_configuration(configuration)
+    model = load_pinocchio(preset_params(preset, conf.mount))
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, np.array(conf.q))
+    tip = data.oMf[model.getFrameId("pendulum_tip")].translation.copy()
+    base, reach = arm_reach(model)
+    return tip, base, reach
+
+
+def holdout_setpoints(n: int = 18, seed: int = HOLDOUT_SEED, configuration: str | None = None,
+                      preset: str = "default") -> list[tuple[str, float, int]]:  # fmt: skip
     """``n`` seeded setpoints no rule was tuned on (the held-out grid's).
 
     Directions uniform on the sphere, distances uniform in [0.03, 0.18] m, written
-    ``("ux/uy/uz", distance, +1)`` with 6 and 4 decimals.
+    ``("ux/uy/uz", distance, +1)`` with 6 and 4 decimals. With a ``configuration``, a draw
+    whose target lies beyond the arm's reach from it (the unfolded chain, no slack) is
+    skipped and the next one taken: such a target is missed by construction whatever the
+    controller. The nearly stretched standard configuration then keeps mostly downward
+    directions; the others keep nearly every draw, in the same order.
     """
+    check = None if configuration is None else _reach_check(configuration, preset)
     rng = np.random.default_rng(seed)
     out = []
-    for _ in range(n):
+    while len(out) < n:
         v = rng.normal(size=3)
         v /= np.linalg.norm(v)
         distance = round(float(rng.uniform(0.03, 0.18)), 4)
-        out.append(("/".join(f"{c:.6f}" for c in v), distance, 1))
+        direction = "/".join(f"{c:.6f}" for c in v)
+        if check is not None:
+            tip, base, reach = check
+            u = np.array([float(c) for c in direction.split("/")])
+            if np.linalg.norm(tip + distance * u / np.linalg.norm(u) - base) > reach:
+                continue
+        out.append((direction, distance, 1))
     return out
+
+
+def holdout_grid(controllers: Sequence[str] = ("mpc", "pmpc"),
+                 configurations: Sequence[str] = REPORT_CONFIGURATIONS,
+                 horizons: Sequence[int] = HOLDOUT_HORIZONS,
+                 factors: Sequence[int] = HOLDOUT_FACTORS,
+                 presets: Sequence[str] = ("default",), **kwargs) -> list[RunSpec]:  # fmt: skip
+    """The held-out grid: per configuration its 18 reachable :func:`holdout_setpoints`.
+
+    ``kwargs`` are :func:`setpoint_grid`'s (strategies, betas, replicas, ...).
+    """
+    specs: list[RunSpec] = []
+    for preset in presets:
+        for c in configurations:
+            specs += setpoint_grid(controllers=controllers, configurations=[c],
+                                   tasks=holdout_setpoints(configuration=c, preset=preset),
+                                   horizons=horizons, factors=factors, presets=[preset],
+                                   **kwargs)  # fmt: skip
+    return specs
+
 
 REPORT_HORIZONS: tuple[int, ...] = (5, 10, 20)
 REPORT_FACTORS: tuple[int, ...] = (1, 2, 4)
@@ -95,6 +148,8 @@ class RunSpec:
         plant_pendulum_length: Plant only: pendulum length [m].
         plant_friction: Plant only: ``none`` or ``identified`` joint friction.
         joint_noise: Encoder noise (std) [rad].
+        noise_seed: Seed of that noise (a replica's index, ``--replicas``).
+        pmpc_formulation: PMPC's tilt costs (``pacro`` or the report's).
         pendulum_rate_hz: Pendulum measured at this rate [Hz] (``None``: every step).
         pendulum_latency_s: Age of the pendulum measurement [s].
         delay_steps: Torques applied this many simulation steps late.
@@ -123,6 +178,8 @@ class RunSpec:
     plant_pendulum_length: float | None = None  # [m]
     plant_friction: str | None = None
     joint_noise: float = 0.0  # [rad]
+    noise_seed: int = 0
+    pmpc_formulation: str = "pacro"
     pendulum_rate_hz: float | None = None  # [Hz]
     pendulum_latency_s: float = 0.0  # [s]
     delay_steps: int = 0
@@ -137,6 +194,7 @@ class RunSpec:
             ("controller", self.controller, CONTROLLERS),
             ("strategy", self.strategy, STRATEGIES),
             ("preset", self.preset, PRESETS),
+            ("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS),
         ):
             if value not in choices:
                 raise UnknownNameError(name, value, choices)
@@ -193,7 +251,8 @@ class RunSpec:
     def mpc_settings(self) -> MpcSettings:
         """Receding-horizon settings, exactly as ``pacro run-*`` builds them."""
         return MpcSettings(horizon=self.horizon, factor=self.factor, strategy=self.strategy,
-                           angle_beta=self.beta)  # fmt: skip
+                           angle_beta=self.beta,
+                           pmpc_formulation=self.pmpc_formulation)  # fmt: skip
 
     def run_config(self) -> RunConfig:
         """The run settings, exactly as ``pacro run-*`` builds them from the same options."""
@@ -206,13 +265,15 @@ class RunSpec:
                                              self.plant_pendulum_length, self.plant_friction),
                          sensing=SensingSettings(joint_noise=self.joint_noise,
                                                  pendulum_rate_hz=self.pendulum_rate_hz,
-                                                 pendulum_latency_s=self.pendulum_latency_s),
+                                                 pendulum_latency_s=self.pendulum_latency_s,
+                                                 seed=self.noise_seed),
                          disturbances=Disturbances(self.delay_steps, pushes))  # fmt: skip
 
 
 _LATER_FIELDS = {
     "plant_pendulum_mass": None, "plant_pendulum_length": None, "plant_friction": None,
-    "joint_noise": 0.0, "pendulum_rate_hz": None, "pendulum_latency_s": 0.0, "delay_steps": 0,
+    "joint_noise": 0.0, "noise_seed": 0, "pmpc_formulation": "pacro", "pendulum_rate_hz": None,
+    "pendulum_latency_s": 0.0, "delay_steps": 0,
     "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0,
 }  # fmt: skip
 
@@ -233,20 +294,39 @@ def setpoint_grid(
     presets: Sequence[str] = ("default",),
     betas: Sequence[float] = (1.0,),
     duration: float = 6.0,
+    replicas: int = 0,
+    formulations: Sequence[str] = ("pacro",),
 ) -> list[RunSpec]:
     """The setpoint grid; the defaults are the report's experiment 1 (648 MPC runs).
 
-    ``betas`` only multiplies PMPC runs (plain MPC has no angle bound to scale).
+    ``betas`` and ``formulations`` only multiply PMPC runs (plain MPC has no angle bound).
+    ``replicas`` K > 0 runs every point K times with :data:`REPLICA_NOISE` on the joint
+    readings, seeds 0 .. K-1 (0: once, exact state).
     """
     specs: list[RunSpec] = []
     for a in _product(controller=controllers, strategy=strategies, preset=presets,
                       configuration=configurations, horizon=horizons, factor=factors,
                       task=tasks):  # fmt: skip
         d, dist, o = a.pop("task")
-        for beta in betas if a["controller"] == "pmpc" else (1.0,):
+        for beta, form, noise in _variants(a["controller"], betas, formulations, replicas):
             specs.append(RunSpec(task="setpoint", direction=d, distance=dist, orientation=o,
-                                 beta=beta, duration=duration, **a))  # fmt: skip
+                                 beta=beta, duration=duration, pmpc_formulation=form,
+                                 **noise, **a))  # fmt: skip
     return _unique(specs)
+
+
+def _variants(controller: str, betas: Sequence[float], formulations: Sequence[str],
+              replicas: int) -> Iterable[tuple[float, str, dict]]:  # fmt: skip
+    """(beta, PMPC formulation, noise fields) of each run of one grid point."""
+    if not (isinstance(replicas, int) and replicas >= 0):
+        raise ParameterError("replicas", replicas, "an integer >= 0")
+    pmpc = controller == "pmpc"
+    noises = ([{"joint_noise": REPLICA_NOISE, "noise_seed": k} for k in range(replicas)]
+              if replicas else [{}])  # fmt: skip
+    for beta in betas if pmpc else (1.0,):
+        for form in formulations if pmpc else ("pacro",):
+            for noise in noises:
+                yield beta, form, noise
 
 
 def path_grid(
@@ -263,10 +343,13 @@ def path_grid(
     betas: Sequence[float] = (1.0,),
     height: float | None = None,
     duration: float = 6.0,
+    replicas: int = 0,
+    formulations: Sequence[str] = ("pacro",),
 ) -> list[RunSpec]:
     """The path grid: shapes x planes x radii x revolutions x controllers x configurations.
 
-    ``radii``, ``revolutions`` and ``height`` default to each shape's ``pacro run-*`` default.
+    ``radii``, ``revolutions`` and ``height`` default to each shape's ``pacro run-*`` default;
+    ``replicas`` and ``formulations`` as in :func:`setpoint_grid`.
     """
     for shape in shapes:
         if shape not in PATH_SHAPES:
@@ -278,10 +361,11 @@ def path_grid(
                           configuration=configurations, horizon=horizons, factor=factors,
                           plane=planes, radius=radii or (r0,),
                           revolutions=revolutions or (n0,)):  # fmt: skip
-            for beta in betas if a["controller"] == "pmpc" else (1.0,):
+            for beta, form, noise in _variants(a["controller"], betas, formulations,
+                                               replicas):  # fmt: skip
                 specs.append(RunSpec(task=shape, beta=beta, duration=duration,
                                      height=(height or h0) if shape == "spiral" else None,
-                                     **a))  # fmt: skip
+                                     pmpc_formulation=form, **noise, **a))  # fmt: skip
     return _unique(specs)
 
 

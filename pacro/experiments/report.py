@@ -12,9 +12,10 @@ from .._io import write_atomic
 from ..models import CONFIGURATIONS
 from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
+from .rates import per_10k, rate_text
 from .store import ResultStore
 
-GROUP = ["controller", "strategy", "preset", "beta"]
+GROUP = ["controller", "strategy", "preset", "beta", "pmpc_formulation", "joint_noise"]
 """A sweep folder may mix these; each combination gets its own tables and figures."""
 CELL = ["configuration", "horizon", "factor"]
 """The report's cells: configuration x horizon x factor."""
@@ -29,7 +30,9 @@ def _balanced(frame: pd.DataFrame) -> pd.DataFrame:
 def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame:
     """Per cell: runs, outcomes, mean errors of the runs that did not fall, solver time.
 
-    Outcomes (falls, crashes, misses, failures) follow :mod:`pacro.control.outcome`.
+    Outcomes (falls, crashes, misses, failures) follow :mod:`pacro.control.outcome`;
+    ``P(fall)`` and ``P(crash)`` are their share of the cell's runs with the 95 % Wilson
+    interval (over the replicas of a ``--replicas`` grid); deadline misses are per 10^4 solves.
 
     Args:
         frame: Sweep records.
@@ -38,6 +41,7 @@ def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame
     by = by or GROUP + CELL
     outcome = outcomes(frame)
     g = frame.assign(
+        solves=frame["solves"] if "solves" in frame else float("nan"),
         fell_=outcome == "fell",
         crashed_=outcome == "crashed",
         missed_=outcome == "missed",
@@ -45,7 +49,7 @@ def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame
         pos_ok=frame["position_error_m"].where(frame["status"] == "ok"),
         ang_ok=frame["angle_error_deg"].where(frame["status"] == "ok"),
     ).groupby(by, dropna=False, sort=True)
-    return g.agg(
+    table = g.agg(
         runs=("key", "size"),
         falls=("fell_", "sum"),
         crashed=("crashed_", "sum"),
@@ -55,8 +59,17 @@ def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame
         angle_error_deg=("ang_ok", "mean"),
         solver_time_s=("solver_time_s", "mean"),
         deadline_misses=("deadline_misses", "sum"),
+        solves=("solves", lambda v: v.sum(min_count=1)),
         wall_time_s=("wall_time_s", "sum"),
     ).reset_index()
+    table.insert(table.columns.get_loc("falls"), "P(fall)",
+                 [rate_text(k, n) for k, n in zip(table["falls"], table["runs"], strict=True)])
+    table.insert(table.columns.get_loc("crashed"), "P(crash)",
+                 [rate_text(k, n) for k, n in zip(table["crashed"], table["runs"],
+                                                  strict=True)])  # fmt: skip
+    table["misses_per_1e4"] = [per_10k(m, n) for m, n in
+                               zip(table["deadline_misses"], table["solves"], strict=True)]
+    return table.drop(columns=["solves"])
 
 
 def falls_table(frame: pd.DataFrame) -> pd.DataFrame:
@@ -130,14 +143,24 @@ def run_links(frame: pd.DataFrame, root: Path) -> pd.DataFrame:
 
 
 def _group_name(key: tuple) -> str:
-    controller, strategy, preset, beta = key
-    return f"{controller}_{strategy}_{preset}_beta{beta:g}"
+    controller, strategy, preset, beta, formulation, noise = key
+    extra = ("" if formulation == "pacro" else f"_{formulation}") + (
+        f"_noise{noise:g}" if noise else "")  # fmt: skip
+    return f"{controller}_{strategy}_{preset}_beta{beta:g}{extra}"
+
+
+def _group_title(key: tuple) -> str:
+    controller, strategy, preset, beta, formulation, noise = key
+    title = f"{controller.upper()} ({strategy}), preset {preset}, beta {beta:g}"
+    if formulation != "pacro":
+        title += f", {formulation}'s formulation"
+    return title + (f", replicas with {noise:g} rad joint noise" if noise else "")
 
 
 def _heatmaps(part: pd.DataFrame, figures: Path, prefix: str, title_prefix: str):
     """Write one heat map per controller/strategy/preset/beta; yield (title, file, rows)."""
     for key, sub in part.groupby(GROUP, sort=True):
-        title = f"{title_prefix}{key[0].upper()} ({key[1]}), preset {key[2]}, beta {key[3]:g}"
+        title = f"{title_prefix}{_group_title(key)}"
         png = figures / f"{prefix}_{_group_name(key)}.png"
         write_atomic(png, heatmap_png(sub, title))
         yield title, png, sub
@@ -177,7 +200,8 @@ def write_report(store: ResultStore) -> list[Path]:
                                            ("ok", "fell", "failed")) + ".",  # fmt: skip
         "Errors are means over the runs that balanced (setpoints: last 0.6 s; paths: whole "
         "run); solver time is the mean total online solver time per run [s]; deadline "
-        "misses are summed over the cell's runs.",
+        "misses are summed over the cell's runs and given per 10^4 solves. P(fall) and "
+        "P(crash): share of the cell's runs, with the 95 % Wilson interval.",
         "",
     ]
     figures = store.root / "figures"

@@ -11,7 +11,7 @@ import pandas as pd
 
 from .._io import check_writable_dir, write_atomic
 from ..exceptions import OutputError
-from .grid import RunSpec
+from .grid import _LATER_FIELDS, RunSpec
 
 RECORDS = "records"
 RESULTS_CSV = "results.csv"
@@ -141,6 +141,12 @@ class ResultStore:
                 raise OutputError(str(f), f"not a run record ({e.msg}, line {e.lineno}); "
                                   "delete it and rerun the sweep to redo that run") from e
         frame = pd.DataFrame(records)
+        # Settings added after a record was made are at their default there.
+        filled = {name: (frame[name].where(frame[name].notna(), default)
+                         if default is not None else frame[name])
+                  if name in frame.columns else default
+                  for name, default in _LATER_FIELDS.items()}  # fmt: skip
+        frame = frame.assign(**filled)
         first = [c for c in FIRST_COLUMNS if c in frame.columns]
         frame = frame[first + sorted(c for c in frame.columns if c not in first)]
         order = [c for c in ("task", "controller", "strategy", "preset", "configuration",
