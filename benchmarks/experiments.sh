@@ -1,43 +1,58 @@
 #!/usr/bin/env bash
-# The committed sweeps of benchmarks/results/experiments/ (and robustness/), one command each.
+# The committed sweeps of benchmarks/results/experiments/, one command each, all made by one code
+# version (each folder's report.md names it; a sweep refuses records of another version).
 # Each command resumes its folder: rerun after an interruption to continue; delete a folder to
 # redo it from scratch. Run from anywhere: bash benchmarks/experiments.sh [NAME ...] (default:
-# all, cheapest first), then the claims page is rebuilt from every folder.
+# all, in ORDER), then the claims page is rebuilt from every folder.
+#
+# Protocol (the same for every sweep, fast and baseline alike): one run at a time per sweep
+# (--workers 1), the sweep pinned to one core (taskset -c CORE, default: the last core), at
+# most two sweeps at a time on this 2-core machine (one per core), no selective re-timing:
+# deadline misses are reported as measured, with each run's host probe. Set CORE=0 to run a
+# second sweep beside the first: CORE=0 bash benchmarks/experiments.sh holdout_fast.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=benchmarks/results/experiments
-# The fast strategy's experiment-1 grids (their deadline misses are a goal) and the paths run one at
-# a time on the last core (--workers 1): a run sharing the machine with another is preempted by the
-# OS, and two at a time the paths' solves at their iteration cap missed hundreds of deadlines.
+CORE=${CORE:-$(( $(nproc) - 1 ))}
 declare -A SWEEPS=(
-  [exp1_mpc_fast_default]="setpoints --controller mpc --workers 1 --out $R/exp1_mpc_fast_default"
-  [exp1_pmpc_fast_default]="setpoints --controller pmpc --workers 1 --out $R/exp1_pmpc_fast_default"
-  [paths]="paths --workers 1 --out $R/paths"
-  [beta_pmpc]="setpoints --controller pmpc --config rotated --horizon 20 --factor 4 --beta 0.8,1.0,1.2,1.4 --out $R/beta_pmpc"
-  [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
+  # Experiment 1 (the report's grid), exact state.
+  [exp1_mpc_fast_default]="setpoints --controller mpc --out $R/exp1_mpc_fast_default"
+  [exp1_pmpc_fast_default]="setpoints --controller pmpc --out $R/exp1_pmpc_fast_default"
+  # The report's beta study, on pacro's PMPC and on the report's formulation.
+  [beta_pmpc]="setpoints --controller pmpc --config rotated --horizon 20 --factor 4 --beta 0.8,1.0,1.2,1.4 --pmpc-formulation pacro,report --out $R/beta_pmpc"
+  # The held-out grid: per configuration 18 seeded reachable setpoints, H 10/20, f 2/4.
+  [holdout_fast]="setpoints --grid holdout --controller mpc,pmpc --out $R/holdout_fast"
+  # Outcomes under noise: experiment 1's f = 4 cells (where every fall is), K = 3 replicas.
+  [exp1_fast_replicas_f4]="setpoints --controller mpc,pmpc --factor 4 --replicas 3 --out $R/exp1_fast_replicas_f4"
+  # Not yet regenerated on the current model (hours each on 2 cores; see
+  # benchmarks/results/previous_model/): the baseline strategy and the closest replication.
   [exp1_mpc_baseline_default]="setpoints --controller mpc --strategy baseline --out $R/exp1_mpc_baseline_default"
   [exp1_pmpc_baseline_default]="setpoints --controller pmpc --strategy baseline --out $R/exp1_pmpc_baseline_default"
-  [robustness]="robustness --out benchmarks/results/robustness"
-  # The held-out grid (18 seeded random setpoints, H 10/20, f 2/4, MPC and PMPC), both
-  # strategies under the same protocol: one run at a time on the last core.
-  [holdout_fast]="setpoints --grid holdout --controller mpc,pmpc --workers 1 --out $R/holdout_fast"
-  [holdout_baseline]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --workers 1 --out $R/holdout_baseline"
+  [exp1_baseline_replicas_f4]="setpoints --controller mpc,pmpc --strategy baseline --factor 4 --replicas 3 --out $R/exp1_baseline_replicas_f4"
+  [holdout_baseline]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --out $R/holdout_baseline"
+  [exp1_mpc_baseline_report]="setpoints --controller mpc --strategy baseline --preset report --out $R/exp1_mpc_baseline_report"
+  [exp1_pmpc_baseline_report]="setpoints --controller pmpc --strategy baseline --preset report --out $R/exp1_pmpc_baseline_report"
+  [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
+  [paths]="paths --out $R/paths"
 )
-ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default paths beta_pmpc exp1_mpc_fast_report
-       exp1_mpc_baseline_default exp1_pmpc_baseline_default robustness holdout_fast
-       holdout_baseline)
+ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc holdout_fast exp1_fast_replicas_f4
+       paths exp1_mpc_fast_report exp1_mpc_baseline_default exp1_pmpc_baseline_default
+       exp1_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
+       exp1_pmpc_baseline_report)
 for name in "${@:-${ORDER[@]}}"; do
-  echo "== $name: pacro sweep ${SWEEPS[$name]}" >&2
+  echo "== $name: taskset -c $CORE pacro sweep ${SWEEPS[$name]} --workers 1" >&2
   # shellcheck disable=SC2086
-  pacro sweep ${SWEEPS[$name]} --no-progress
+  taskset -c "$CORE" pacro sweep ${SWEEPS[$name]} --workers 1 --no-progress
 done
 pacro sweep claims "$R"
-# The default strategy against the report's, cell by cell (FOLDER/comparison.md).
-for c in mpc pmpc; do
-  if [ -d "$R/exp1_${c}_fast_default/records" ] && [ -d "$R/exp1_${c}_baseline_default/records" ]; then
-    pacro sweep compare "$R/exp1_${c}_fast_default" "$R/exp1_${c}_baseline_default"
+# The default strategy against the report's solving, cell by cell (FOLDER/comparison.md).
+pairs=("exp1_mpc_fast_default exp1_mpc_baseline_default"
+       "exp1_pmpc_fast_default exp1_pmpc_baseline_default"
+       "exp1_fast_replicas_f4 exp1_baseline_replicas_f4"
+       "holdout_fast holdout_baseline")
+for pair in "${pairs[@]}"; do
+  read -r a b <<<"$pair"
+  if [ -d "$R/$a/records" ] && [ -d "$R/$b/records" ]; then
+    pacro sweep compare "$R/$a" "$R/$b"
   fi
 done
-if [ -d "$R/holdout_fast/records" ] && [ -d "$R/holdout_baseline/records" ]; then
-  pacro sweep compare "$R/holdout_fast" "$R/holdout_baseline"
-fi

@@ -86,7 +86,7 @@ def test_sweep_run_is_bit_identical_to_a_run_alone_and_resume_skips(tmp_path):
     alone = run(spec.build_task(), spec.run_config()).summary()
     for name in ("position_error_m", "angle_error_deg", "iterations_mean", "solves"):
         assert recs["x"][name] == alone[name], name
-    assert recs["x"]["status"] in ("ok", "fell") and recs["x"]["error"] == ""
+    assert recs["x"]["status"] == "ok" and recs["x"]["error"] == ""
     assert recs["x"]["settings.mpc.horizon"] == 20  # the run's own settings, flattened
     # resume: nothing left to run; a rerun of one missing record runs only that one
     assert plan_sweep(plan.specs, store).pending == ()
@@ -98,14 +98,14 @@ def test_sweep_run_is_bit_identical_to_a_run_alone_and_resume_skips(tmp_path):
 def test_a_raising_run_is_recorded_and_the_others_complete(tmp_path):
     _, _, recs = _sweep(tmp_path, LocalExecutor(2), sweep_fns.raising)
     assert recs["y"]["status"] == "failed" and "forced failure" in recs["y"]["error"]
-    assert recs["x"]["status"] in ("ok", "fell") and recs["x"]["position_error_m"] > 0
+    assert recs["x"]["status"] == "ok" and recs["x"]["position_error_m"] > 0
 
 
 def test_a_dying_worker_is_recorded_and_the_sweep_goes_on(tmp_path):
     _, _, recs = _sweep(tmp_path, LocalExecutor(1), sweep_fns.segfaulting)
     assert recs["y"]["status"] == "failed"
     assert "worker process died" in recs["y"]["error"] and "-11" in recs["y"]["error"]
-    assert recs["x"]["status"] in ("ok", "fell")
+    assert recs["x"]["status"] == "ok"
     store = ResultStore(tmp_path)
     assert len(plan_sweep(_specs(), store).pending) == 0
     assert len(plan_sweep(_specs(), store, retry_failed=True).pending) == 1
@@ -156,7 +156,7 @@ def test_dask_survives_a_killed_worker(tmp_path, cluster):
     finally:
         executor.close()
     assert recs["y"]["status"] == "failed" and "worker died" in recs["y"]["error"]
-    assert recs["x"]["status"] in ("ok", "fell")
+    assert recs["x"]["status"] == "ok"
 
 
 def test_cli_sweep_on_a_scheduler_writes_the_same_table(tmp_path, cluster):

@@ -59,8 +59,8 @@ def test_budget_caps_the_iterations_and_solves_stop_at_convergence():
              s.sensing, s.disturbances)  # fmt: skip
     its, cap = p.controller.stats.iterations, s.mpc.solver.max_iterations
     assert cap == 6 and len(its) == 75
-    # Right after the setpoint step the solves need more than one iteration ...
-    assert max(its) > 1 and max(its) <= cap
+    # Right after the setpoint step the solves use the whole budget ...
+    assert its[:3].count(cap) >= 1
     # ... and, converged, the warm-started solves stop early, below the cap.
     assert np.mean(its[-20:]) < 2
 
