@@ -23,21 +23,24 @@ declare -A SWEEPS=(
   # The held-out grid: per configuration 18 seeded reachable setpoints, H 10/20, f 2/4.
   [holdout_fast]="setpoints --grid holdout --controller mpc,pmpc --out $R/holdout_fast"
   # Outcomes under noise: experiment 1's f = 4 cells (where every fall is), K = 3 replicas.
-  [exp1_fast_replicas_f4]="setpoints --controller mpc,pmpc --factor 4 --replicas 3 --out $R/exp1_fast_replicas_f4"
+  [exp1_mpc_fast_replicas_f4]="setpoints --controller mpc --factor 4 --replicas 3 --out $R/exp1_mpc_fast_replicas_f4"
+  [exp1_pmpc_fast_replicas_f4]="setpoints --controller pmpc --factor 4 --replicas 3 --out $R/exp1_pmpc_fast_replicas_f4"
   # Not yet regenerated on the current model (hours each on 2 cores; see
   # benchmarks/results/previous_model/): the baseline strategy and the closest replication.
   [exp1_mpc_baseline_default]="setpoints --controller mpc --strategy baseline --out $R/exp1_mpc_baseline_default"
   [exp1_pmpc_baseline_default]="setpoints --controller pmpc --strategy baseline --out $R/exp1_pmpc_baseline_default"
-  [exp1_baseline_replicas_f4]="setpoints --controller mpc,pmpc --strategy baseline --factor 4 --replicas 3 --out $R/exp1_baseline_replicas_f4"
+  [exp1_mpc_baseline_replicas_f4]="setpoints --controller mpc --strategy baseline --factor 4 --replicas 3 --out $R/exp1_mpc_baseline_replicas_f4"
+  [exp1_pmpc_baseline_replicas_f4]="setpoints --controller pmpc --strategy baseline --factor 4 --replicas 3 --out $R/exp1_pmpc_baseline_replicas_f4"
   [holdout_baseline]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --out $R/holdout_baseline"
   [exp1_mpc_baseline_report]="setpoints --controller mpc --strategy baseline --preset report --out $R/exp1_mpc_baseline_report"
   [exp1_pmpc_baseline_report]="setpoints --controller pmpc --strategy baseline --preset report --out $R/exp1_pmpc_baseline_report"
   [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
   [paths]="paths --out $R/paths"
 )
-ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc holdout_fast exp1_fast_replicas_f4
-       paths exp1_mpc_fast_report exp1_mpc_baseline_default exp1_pmpc_baseline_default
-       exp1_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
+ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc holdout_fast
+       exp1_mpc_fast_replicas_f4 exp1_pmpc_fast_replicas_f4 paths exp1_mpc_fast_report
+       exp1_mpc_baseline_default exp1_pmpc_baseline_default exp1_mpc_baseline_replicas_f4
+       exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
        exp1_pmpc_baseline_report)
 for name in "${@:-${ORDER[@]}}"; do
   echo "== $name: taskset -c $CORE pacro sweep ${SWEEPS[$name]} --workers 1" >&2
@@ -45,10 +48,25 @@ for name in "${@:-${ORDER[@]}}"; do
   taskset -c "$CORE" pacro sweep ${SWEEPS[$name]} --workers 1 --no-progress
 done
 pacro sweep claims "$R"
+# The report's figures (python benchmarks/figures.py) on the claims page.
+if [ -f benchmarks/results/figures/figures.json ]; then
+  {
+    echo
+    echo "## The report's figures, by pacro"
+    echo
+    echo "Made by \`python benchmarks/figures.py\` (numbers in \`../figures/figures.json\`)."
+    echo
+    for f in setpoint_x_error setpoint_angles paths_tip_traces torques; do
+      echo "![$f](../figures/$f.png)"
+      echo
+    done
+  } >> "$R/README.md"
+fi
 # The default strategy against the report's solving, cell by cell (FOLDER/comparison.md).
 pairs=("exp1_mpc_fast_default exp1_mpc_baseline_default"
        "exp1_pmpc_fast_default exp1_pmpc_baseline_default"
-       "exp1_fast_replicas_f4 exp1_baseline_replicas_f4"
+       "exp1_mpc_fast_replicas_f4 exp1_mpc_baseline_replicas_f4"
+       "exp1_pmpc_fast_replicas_f4 exp1_pmpc_baseline_replicas_f4"
        "holdout_fast holdout_baseline")
 for pair in "${pairs[@]}"; do
   read -r a b <<<"$pair"
