@@ -35,10 +35,11 @@ declare -A SWEEPS=(
   [exp1_mpc_baseline_report]="setpoints --controller mpc --strategy baseline --preset report --out $R/exp1_mpc_baseline_report"
   [exp1_pmpc_baseline_report]="setpoints --controller pmpc --strategy baseline --preset report --out $R/exp1_pmpc_baseline_report"
   [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
-  [paths]="paths --out $R/paths"
+  # The paths (circle, spiral, figure eight in three planes), MPC and PMPC, rotated.
+  [paths]="paths --config rotated --out $R/paths"
 )
-ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc holdout_fast
-       exp1_mpc_fast_replicas_f4 exp1_pmpc_fast_replicas_f4 paths exp1_mpc_fast_report
+ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc paths holdout_fast
+       exp1_mpc_fast_replicas_f4 exp1_pmpc_fast_replicas_f4 exp1_mpc_fast_report
        exp1_mpc_baseline_default exp1_pmpc_baseline_default exp1_mpc_baseline_replicas_f4
        exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
        exp1_pmpc_baseline_report)
