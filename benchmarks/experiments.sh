@@ -5,11 +5,11 @@
 # redo it from scratch. Run from anywhere: bash benchmarks/experiments.sh [NAME ...] (default:
 # all, in ORDER), then the claims page is rebuilt from every folder.
 #
-# Protocol (the same for every sweep, fast and baseline alike): one run at a time per sweep
-# (--workers 1), the sweep pinned to one core (taskset -c CORE, default: the last core), at
-# most two sweeps at a time on this 2-core machine (one per core), no selective re-timing:
-# deadline misses are reported as measured, with each run's host probe. Set CORE=0 to run a
-# second sweep beside the first: CORE=0 bash benchmarks/experiments.sh holdout_fast.
+# Protocol (the same for every sweep, fast and baseline alike): two runs at a time on this
+# 2-core machine, each pinned to its own core (two sweeps of one worker each, CORE=0 and the
+# default last core, or one sweep of --workers 2), no selective re-timing: deadline misses are
+# reported as measured, with each run's host probe. By default a sweep runs one run at a time
+# on the last core; CORE=0 bash benchmarks/experiments.sh NAME runs a second one beside it.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 R=benchmarks/results/experiments
