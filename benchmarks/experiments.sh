@@ -25,6 +25,10 @@ declare -A SWEEPS=(
   # Outcomes under noise: experiment 1's f = 4 cells (where every fall is), K = 3 replicas.
   [exp1_mpc_fast_replicas_f4]="setpoints --controller mpc --factor 4 --replicas 3 --out $R/exp1_mpc_fast_replicas_f4"
   [exp1_pmpc_fast_replicas_f4]="setpoints --controller pmpc --factor 4 --replicas 3 --out $R/exp1_pmpc_fast_replicas_f4"
+  # The baseline on the cells where the fast strategy fell on experiment 1 (a slice of the
+  # baseline grids below, which it then duplicates).
+  [exp1_pmpc_baseline_fast_fall_cells]="setpoints --controller pmpc --strategy baseline --config standard --horizon 20 --factor 4 --out $R/exp1_pmpc_baseline_fast_fall_cells"
+  [exp1_mpc_baseline_fast_fall_cells]="setpoints --controller mpc --strategy baseline --config standard --horizon 5,10 --factor 4 --out $R/exp1_mpc_baseline_fast_fall_cells"
   # Not yet regenerated on the current model (hours each on 2 cores; see
   # benchmarks/results/previous_model/): the baseline strategy and the closest replication.
   [exp1_mpc_baseline_default]="setpoints --controller mpc --strategy baseline --out $R/exp1_mpc_baseline_default"
@@ -39,7 +43,8 @@ declare -A SWEEPS=(
   [paths]="paths --config rotated --out $R/paths"
 )
 ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc paths holdout_fast
-       exp1_mpc_fast_replicas_f4 exp1_pmpc_fast_replicas_f4 exp1_mpc_fast_report
+       exp1_mpc_fast_replicas_f4 exp1_pmpc_baseline_fast_fall_cells
+       exp1_mpc_baseline_fast_fall_cells exp1_pmpc_fast_replicas_f4 exp1_mpc_fast_report
        exp1_mpc_baseline_default exp1_pmpc_baseline_default exp1_mpc_baseline_replicas_f4
        exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
        exp1_pmpc_baseline_report)
@@ -73,5 +78,12 @@ for pair in "${pairs[@]}"; do
   read -r a b <<<"$pair"
   if [ -d "$R/$a/records" ] && [ -d "$R/$b/records" ]; then
     pacro sweep compare "$R/$a" "$R/$b"
+  fi
+done
+# The slices: fast against the baseline on the cells where the fast strategy fell.
+for c in mpc pmpc; do
+  b="$R/exp1_${c}_baseline_fast_fall_cells"
+  if [ -d "$R/exp1_${c}_fast_default/records" ] && [ -d "$b/records" ]; then
+    pacro sweep compare "$R/exp1_${c}_fast_default" "$b" --out "$b/comparison.md"
   fi
 done
