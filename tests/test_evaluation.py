@@ -159,10 +159,13 @@ def test_records_made_before_a_setting_existed_load_with_its_default(tmp_path):
 
 def _beta_frame(share: float, falls_at_low: int) -> pd.DataFrame:
     rows = []
+    from pacro.experiments import REPORT_SETPOINTS
+
     for beta in (0.8, 1.0, 1.2):
-        for i in range(18):
+        for i, (d, dist, o) in enumerate(REPORT_SETPOINTS):
             fell = beta == 0.8 and i < falls_at_low
             rows.append({"key": f"{beta}-{i}", "task": "setpoint", "controller": "pmpc",
+                         "direction": d, "distance": dist, "orientation": o,
                          "configuration": "rotated", "horizon": 20, "factor": 4,
                          "preset": "default", "joint_noise": 0.0, "strategy": "fast",
                          "pmpc_formulation": "report", "beta": beta,

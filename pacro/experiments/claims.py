@@ -18,6 +18,7 @@ import pandas as pd
 
 from .._io import write_atomic
 from ..exceptions import OutputError
+from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
 from .store import ResultStore
 
@@ -77,12 +78,20 @@ def _summary(frame: pd.DataFrame, by: list[str]) -> pd.DataFrame:
     return t
 
 
+def _report_setpoints(frame: pd.DataFrame) -> pd.Series:
+    """Rows of the report's 18 setpoints (not the held-out grid's, nor other tasks)."""
+    keys = set(REPORT_SETPOINTS)
+    return pd.Series([(d, dist, o) in keys for d, dist, o in
+                      zip(frame["direction"], frame["distance"], frame["orientation"],
+                          strict=True)], index=frame.index)  # fmt: skip
+
+
 def _exp1(frame: pd.DataFrame, controller: str, strategy: str, preset: str) -> pd.DataFrame:
-    """Experiment 1 of one dataset: exact state, beta 1, pacro's PMPC formulation."""
+    """Experiment 1 of one dataset: the report's setpoints, exact state, beta 1, pacro's PMPC."""
     return frame[(frame["task"] == "setpoint") & (frame["controller"] == controller)
                  & (frame["strategy"] == strategy) & (frame["preset"] == preset)
                  & (frame["beta"] == 1.0) & (frame["joint_noise"] == 0.0)
-                 & (frame["pmpc_formulation"] == "pacro")]  # fmt: skip
+                 & (frame["pmpc_formulation"] == "pacro") & _report_setpoints(frame)]  # fmt: skip
 
 
 def _per_dataset(frame: pd.DataFrame, check: Callable[[pd.DataFrame], tuple[pd.DataFrame, str]]
@@ -233,7 +242,7 @@ def _beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     part = frame[(frame["task"] == "setpoint") & (frame["controller"] == "pmpc")
                  & (frame["configuration"] == "rotated") & (frame["horizon"] == 20)
                  & (frame["factor"] == 4) & (frame["preset"] == "default")
-                 & (frame["joint_noise"] == 0.0)]  # fmt: skip
+                 & (frame["joint_noise"] == 0.0) & _report_setpoints(frame)]  # fmt: skip
     if part["beta"].nunique() < 2:
         return pd.DataFrame(), "not measured"
     verdicts, tables = [], []
@@ -295,6 +304,24 @@ def _tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                f"report's")
 
 
+def _holdout(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    """The held-out grid per strategy, controller and configuration (exact state)."""
+    part = frame[(frame["task"] == "setpoint") & ~_report_setpoints(frame)
+                 & (frame["joint_noise"] == 0.0) & (frame["beta"] == 1.0)
+                 & (frame["pmpc_formulation"] == "pacro")]  # fmt: skip
+    if part.empty:
+        return pd.DataFrame(), "not measured"
+    outcome = outcomes(part)
+    t = _summary(part, ["strategy", "controller", "configuration"])
+    missed = part.assign(m=outcome == "missed").groupby(
+        ["strategy", "controller", "configuration"], sort=True)["m"].sum().to_numpy()
+    t.insert(t.columns.get_loc("failures") + 1, "missed", missed.astype(int))
+    totals = t.groupby(["strategy", "controller"])[["runs", "failures", "missed"]].sum()
+    verdict = "; ".join(f"{s} {c}: {int(r.failures)} failures and {int(r.missed)} missed of "
+                        f"{int(r.runs)} runs" for (s, c), r in totals.iterrows())  # fmt: skip
+    return t, verdict
+
+
 def check_claims(frame: pd.DataFrame) -> list[Claim]:
     """Check every claim of the report on the records."""
     crit_f = ("f = 4 has no more failures (falls + crashes, counted over the dataset's 216 "
@@ -330,6 +357,10 @@ def check_claims(frame: pd.DataFrame) -> list[Claim]:
          "error 10 % lower or fewer failures", lambda: _beta(frame)),
         ("Tables III and IV", "pacro's headline rows beside the report's numbers (one run each)",
          lambda: _tables_iii_iv(frame)),
+        ("Held-out grid (pacro's check, not a claim of the report)",
+         "per configuration 18 seeded reachable setpoints no rule was tuned on, H 10/20, f 2/4: "
+         "failures (falls + crashes) and missed runs (balanced, error > 5 cm) per controller",
+         lambda: _holdout(frame)),
     ]  # fmt: skip
     out = []
     for title, criterion, check in claims:

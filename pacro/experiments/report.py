@@ -194,6 +194,16 @@ def write_report(store: ResultStore) -> list[Path]:
     mixed = len(rows) > 1
     lines += [("**Mixed code versions**: this table mixes " if mixed else "Code version: ")
               + "; ".join(rows) + ".", ""]  # fmt: skip
+    probe = pd.to_numeric(frame.get("host_probe_ms", pd.Series(dtype=float)), errors="coerce")
+    if probe.notna().any():
+        empty = pd.Series(dtype=float)
+        solves = pd.to_numeric(frame.get("solves", empty), errors="coerce").sum()
+        misses = pd.to_numeric(frame.get("deadline_misses", empty), errors="coerce").sum()
+        lines += [f"Host probe (median time of exp over 1e5 numbers before each run): median "
+                  f"{probe.median():.3f} ms, 5-95 % {probe.quantile(0.05):.3f}-"
+                  f"{probe.quantile(0.95):.3f} ms. Deadline misses: {int(misses)} of "
+                  f"{int(solves)} solves ({per_10k(misses, solves):.3g} per 10^4), as measured.",
+                  ""]  # fmt: skip
     counts = frame["status"].value_counts()
     lines += [
         f"{len(frame)} runs: " + ", ".join(f"{counts.get(s, 0)} {s}" for s in
