@@ -1,0 +1,279 @@
+"""Extended Kalman filter on the full state of arm and pendulum, with a torque disturbance.
+
+State ``z = (q, v, d)``: the six joint positions and velocities of the planner's Pinocchio
+model (four arm joints, two passive hinges) and a slowly varying torque disturbance ``d`` on
+each arm joint (unmodelled friction, a torque bias), a random walk. The prediction is the
+model's semi-implicit Euler step (MuJoCo's ``Euler``) under the torques actually applied plus
+``d``, linearised with Pinocchio's analytical ABA derivatives. Joint readings update it at
+every step; a motion-capture frame (the two hinge angles) updates it at the instant it was
+taken, however late it arrives: the filter returns to its stored estimate of that instant and
+re-propagates, with the torques and joint readings of the steps since, to now. An innovation
+outside the chi-square gate is rejected and counted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.stats import chi2
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError
+
+N_ARM = 4
+
+
+@dataclass(frozen=True)
+class EkfSettings:
+    """Noise model and limits of :class:`ExtendedKalmanFilter`.
+
+    Attributes:
+        joint_noise: Standard deviation of an arm encoder reading [rad].
+        pendulum_noise: Standard deviation of a hinge angle of a motion-capture frame [rad].
+        arm_acceleration_noise: Unmodelled arm joint acceleration (process noise) [rad/s^2].
+        pendulum_acceleration_noise: Unmodelled hinge acceleration (process noise) [rad/s^2].
+        disturbance_rate: Random-walk intensity of the torque disturbance [N m / s^0.5]
+            (0: no disturbance state is estimated beyond its initial value).
+        initial_disturbance: Standard deviation of the disturbance at reset [N m].
+        initial_position: Standard deviation of the positions at reset [rad].
+        initial_velocity: Standard deviation of the velocities at reset [rad/s].
+        gate_probability: Innovations beyond this chi-square quantile are rejected [-].
+        history: How far back a late frame may be applied [s].
+    """
+
+    joint_noise: float = 5e-4  # [rad]
+    pendulum_noise: float = 2e-3  # [rad]
+    arm_acceleration_noise: float = 1.0  # [rad/s^2]
+    pendulum_acceleration_noise: float = 2.0  # [rad/s^2]
+    disturbance_rate: float = 1.0  # [N m / s^0.5]
+    initial_disturbance: float = 1.0  # [N m]
+    initial_position: float = 1e-3  # [rad]
+    initial_velocity: float = 1e-2  # [rad/s]
+    gate_probability: float = 0.9999  # [-]
+    history: float = 0.05  # [s]
+
+    def __post_init__(self) -> None:
+        for name in ("joint_noise", "pendulum_noise", "initial_position", "initial_velocity",
+                     "history"):  # fmt: skip
+            value = getattr(self, name)
+            if not (is_finite(value) and value > 0):
+                raise ParameterError(name, value, "a finite number > 0")
+        for name in ("arm_acceleration_noise", "pendulum_acceleration_noise",
+                     "disturbance_rate", "initial_disturbance"):  # fmt: skip
+            value = getattr(self, name)
+            if not (is_finite(value) and value >= 0):
+                raise ParameterError(name, value, "a finite number >= 0")
+        if not (is_finite(self.gate_probability) and 0 < self.gate_probability < 1):
+            raise ParameterError("gate_probability", self.gate_probability, "in (0, 1)")
+
+
+@dataclass
+class EstimatorStats:
+    """Counters of a filter since its reset.
+
+    Attributes:
+        joint_updates: Joint readings applied.
+        frame_updates: Motion-capture frames applied.
+        rejected: Readings or frames rejected by the gate.
+        too_old: Frames older than the history (dropped).
+        replayed_steps: Steps re-propagated for late frames.
+    """
+
+    joint_updates: int = 0
+    frame_updates: int = 0
+    rejected: int = 0
+    too_old: int = 0
+    replayed_steps: int = 0
+
+
+class ExtendedKalmanFilter:
+    """EKF of the arm and pendulum state (built once; :meth:`reset`, then predict / update).
+
+    Time advances in steps of ``dt`` (the loop's period); readings arrive at step instants,
+    frames at any instant up to :attr:`EkfSettings.history` in the past.
+
+    Args:
+        model: The planner's Pinocchio model (six revolute joints: arm then hinges).
+        settings: Noise model.
+        dt: Loop period [s].
+    """
+
+    def __init__(self, model: pin.Model, settings: EkfSettings | None = None,
+                 dt: float = 0.002) -> None:  # fmt: skip
+        if model.nq != model.nv or model.nv != N_ARM + 2:
+            raise ParameterError("model", f"nq={model.nq}, nv={model.nv}",
+                                 "4 arm joints and 2 hinges, all revolute")  # fmt: skip
+        if not (is_finite(dt) and dt > 0):
+            raise ParameterError("dt", dt, "a finite number > 0 [s]")
+        self.model, self.data = model, model.createData()
+        self.s = settings or EkfSettings()
+        self.dt = float(dt)
+        n = model.nv
+        self.n, self.nz = n, 2 * n + N_ARM
+        self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
+        self._tau = np.zeros(n)
+        self._F = np.eye(self.nz)
+        self._Q = np.zeros((self.nz, self.nz))
+        # Measurement models (selection matrices) and their noise.
+        self._H_joint = np.zeros((N_ARM, self.nz))
+        self._H_joint[:, :N_ARM] = np.eye(N_ARM)
+        self._H_frame = np.zeros((2, self.nz))
+        self._H_frame[:, N_ARM:n] = np.eye(2)
+        self._R_joint = self.s.joint_noise**2 * np.eye(N_ARM)
+        self._R_frame = self.s.pendulum_noise**2 * np.eye(2)
+        self._gate = {m: float(chi2.ppf(self.s.gate_probability, m)) for m in (2, N_ARM)}
+        # Ring buffer of the posteriors at the last steps (for late frames).
+        self._cap = max(2, int(math.ceil(self.s.history / self.dt)) + 2)
+        self._hz = np.zeros((self._cap, self.nz))
+        self._hp = np.zeros((self._cap, self.nz, self.nz))
+        self._hu = np.zeros((self._cap, N_ARM))
+        self._hy = np.zeros((self._cap, N_ARM))
+        self._has_y = np.zeros(self._cap, dtype=bool)
+        self._ht = np.zeros(self._cap)
+        self.z = np.zeros(self.nz)
+        self.P = np.eye(self.nz)
+        self.u = np.zeros(N_ARM)
+        self.t = self._t0 = 0.0
+        self._k = 0  # steps since reset (the ring index is k % cap)
+        self.stats = EstimatorStats()
+
+    # -- public API ---------------------------------------------------------------------------
+    def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
+        """Start at state ``x0 = (q, v)`` at time ``t0`` [s], torque ``u0`` acting from then."""
+        s, n = self.s, self.n
+        self.z[:] = 0.0
+        self.z[: 2 * n] = x0
+        std = np.concatenate([np.full(n, s.initial_position), np.full(n, s.initial_velocity),
+                              np.full(N_ARM, max(s.initial_disturbance, 1e-9))])  # fmt: skip
+        self.P[:] = np.diag(std**2)
+        self.u[:] = 0.0 if u0 is None else u0
+        self.t = self._t0 = float(t0)
+        self._k = 0
+        self.stats = EstimatorStats()
+        self._store()
+
+    def apply(self, u: np.ndarray) -> None:
+        """The arm torques acting from the current time until the next step [N m]."""
+        self.u[:] = u
+        self._hu[self._k % self._cap] = u
+
+    def predict(self) -> None:
+        """Advance one step of ``dt`` under the applied torque."""
+        self._propagate(self.dt, self.u)
+        self._k += 1
+        self.t = self._t0 + self._k * self.dt  # no drift from summing dt
+        self._store()
+
+    def update_joints(self, q_arm: np.ndarray) -> bool:
+        """Apply the arm's encoder reading taken now; False if the gate rejected it."""
+        ok = self._update(np.asarray(q_arm, dtype=float), self._H_joint, self._R_joint, N_ARM)
+        i = self._k % self._cap
+        self._hy[i], self._has_y[i] = q_arm, True
+        self._hz[i], self._hp[i] = self.z, self.P
+        self.stats.joint_updates += ok
+        return ok
+
+    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:
+        """Apply a motion-capture frame (the two hinge angles [rad]) taken at ``t_taken`` [s].
+
+        A frame from the past is applied at its own instant and the estimate re-propagated to
+        now. Returns False if it was rejected by the gate or is older than the history.
+        """
+        k0 = int(math.floor((t_taken - self._t0) / self.dt + 1e-9))
+        if t_taken > self.t + 1e-12 or k0 < max(0, self._k - self._cap + 2):
+            self.stats.too_old += t_taken <= self.t + 1e-12
+            return False
+        i0 = k0 % self._cap
+        self.z[:], self.P[:] = self._hz[i0], self._hp[i0]
+        h = max(0.0, t_taken - self._ht[i0])
+        if h > 1e-12:
+            self._propagate(h, self._hu[i0])
+        ok = self._update(np.asarray(hinges, dtype=float), self._H_frame, self._R_frame, 2)
+        if h <= 1e-12:
+            self._hz[i0], self._hp[i0] = self.z, self.P
+        rest = self.dt - h
+        for k in range(k0, self._k):  # re-propagate with each step's torque and reading
+            self._propagate(rest, self._hu[k % self._cap])
+            rest = self.dt
+            j = (k + 1) % self._cap
+            if self._has_y[j]:
+                self._update(self._hy[j], self._H_joint, self._R_joint, N_ARM)
+            self._hz[j], self._hp[j] = self.z, self.P
+            self.stats.replayed_steps += 1
+        self.stats.frame_updates += ok
+        return ok
+
+    @property
+    def state(self) -> np.ndarray:
+        """The estimated ``(q, v)`` now (a view)."""
+        return self.z[: 2 * self.n]
+
+    @property
+    def disturbance(self) -> np.ndarray:
+        """The estimated torque disturbance on each arm joint [N m] (a view)."""
+        return self.z[self._d]
+
+    def forecast(self, horizon: float, u: np.ndarray | None = None) -> np.ndarray:
+        """The state ``horizon`` seconds ahead under torque ``u`` (default: the applied one),
+        without changing the filter: where the next torque will act."""
+        q, v = self.z[self._q].copy(), self.z[self._v].copy()
+        u = self.u if u is None else u
+        steps = int(round(horizon / self.dt))
+        for _ in range(steps):
+            self._tau[:N_ARM] = u + self.z[self._d]
+            a = pin.aba(self.model, self.data, q, v, self._tau)
+            v += self.dt * a
+            q += self.dt * v
+        return np.concatenate([q, v])
+
+    # -- internals ----------------------------------------------------------------------------
+    def _store(self) -> None:
+        i = self._k % self._cap
+        self._hz[i], self._hp[i], self._ht[i] = self.z, self.P, self.t
+        self._hu[i], self._has_y[i] = self.u, False
+
+    def _propagate(self, h: float, u: np.ndarray) -> None:
+        """Semi-implicit Euler over ``h`` seconds, covariance through the linearisation."""
+        n, z, F = self.n, self.z, self._F
+        q, v, d = z[self._q], z[self._v], z[self._d]
+        self._tau[:N_ARM] = u + d
+        pin.computeABADerivatives(self.model, self.data, q, v, self._tau)
+        a = self.data.ddq
+        da_dq, da_dv = self.data.ddq_dq, self.data.ddq_dv
+        minv = self.data.Minv  # upper triangle only
+        minv = np.triu(minv) + np.triu(minv, 1).T
+        dv_dq, dv_dv, dv_dd = h * da_dq, np.eye(n) + h * da_dv, h * minv[:, :N_ARM]
+        F[:] = 0.0
+        F[np.arange(self.nz), np.arange(self.nz)] = 1.0
+        F[n : 2 * n, :n] = dv_dq
+        F[n : 2 * n, n : 2 * n] = dv_dv
+        F[n : 2 * n, 2 * n :] = dv_dd
+        F[:n, :n] += h * dv_dq
+        F[:n, n : 2 * n] = h * dv_dv
+        F[:n, 2 * n :] = h * dv_dd
+        v_new = v + h * a
+        z[self._q] = q + h * v_new
+        z[self._v] = v_new
+        s, Q = self.s, self._Q
+        diag = np.concatenate([np.zeros(n), np.full(N_ARM, (s.arm_acceleration_noise * h) ** 2),
+                               np.full(2, (s.pendulum_acceleration_noise * h) ** 2),
+                               np.full(N_ARM, s.disturbance_rate**2 * h)])  # fmt: skip
+        Q[np.arange(self.nz), np.arange(self.nz)] = diag
+        self.P[:] = F @ self.P @ F.T + Q
+
+    def _update(self, y: np.ndarray, H: np.ndarray, R: np.ndarray, m: int) -> bool:
+        PHt = self.P @ H.T
+        S = H @ PHt + R
+        innovation = y - H @ self.z
+        Sinv = np.linalg.inv(S)
+        if float(innovation @ Sinv @ innovation) > self._gate[m]:
+            self.stats.rejected += 1
+            return False
+        K = PHt @ Sinv
+        self.z += K @ innovation
+        IKH = np.eye(self.nz) - K @ H
+        self.P[:] = IKH @ self.P @ IKH.T + K @ R @ K.T  # Joseph form: stays symmetric PSD
+        return True
