@@ -217,8 +217,10 @@ class ExtendedKalmanFilter:
         return self.z[self._d]
 
     def forecast(self, horizon: float, u: np.ndarray | None = None) -> np.ndarray:
-        """The state ``horizon`` seconds ahead under torque ``u`` (default: the applied one),
-        without changing the filter: where the next torque will act."""
+        """The state ``horizon`` seconds ahead under torque ``u`` (default: the applied one).
+
+        The filter is left as it is: this is where the next torque will act.
+        """
         q, v = self.z[self._q].copy(), self.z[self._v].copy()
         u = self.u if u is None else u
         steps = int(round(horizon / self.dt))

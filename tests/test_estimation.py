@@ -1,0 +1,138 @@
+"""The state estimator: linearisation, late frames, gate, and estimates against MuJoCo's truth."""
+
+import mujoco
+import numpy as np
+import pytest
+
+from pacro.control import PlantSettings, RunConfig, SetpointTask, prepare
+from pacro.estimation import EkfSettings, ExtendedKalmanFilter
+from pacro.exceptions import ParameterError
+from pacro.models import load_pinocchio, preset_params
+
+DT = 0.002
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_pinocchio(preset_params("default", "rotated"))
+
+
+def _x0(model):
+    from pacro.models import get_configuration
+
+    return np.concatenate([np.array(get_configuration("rotated").q), np.zeros(model.nv)])
+
+
+def _step(f, z, u, h):
+    f.z[:] = z
+    f._propagate(h, u)
+    return f.z.copy()
+
+
+def test_the_linearisation_matches_finite_differences(model):
+    f = ExtendedKalmanFilter(model, dt=DT)
+    rng = np.random.default_rng(1)
+    z = np.concatenate([_x0(model) + rng.normal(0, 0.05, 12), rng.normal(0, 0.5, 4)])
+    u = rng.normal(0, 2.0, 4)
+    f.z[:] = z
+    f._propagate(DT, u)
+    F = f._F.copy()
+    eps, fd = 1e-6, np.zeros_like(F)
+    for i in range(z.size):
+        dz = np.zeros_like(z)
+        dz[i] = eps
+        fd[:, i] = (_step(f, z + dz, u, DT) - _step(f, z - dz, u, DT)) / (2 * eps)
+    np.testing.assert_allclose(F, fd, atol=1e-6, rtol=1e-4)
+
+
+def _drive(filters, model, steps, frames):
+    """Run filters on a fixed torque sequence; ``frames`` maps step -> list of (f, y, t)."""
+    rng = np.random.default_rng(0)
+    x0 = _x0(model)
+    for f in filters:
+        f.reset(x0)
+    for k in range(1, steps + 1):
+        u = rng.normal(0, 1.0, 4)
+        y = x0[:4] + rng.normal(0, 5e-4, 4)
+        for f in filters:
+            f.apply(u)
+            f.predict()
+            f.update_joints(y)
+        for f, hinge, t in frames.get(k, []):
+            f.update_frame(hinge, t)
+
+
+def test_a_late_frame_gives_the_estimate_of_an_early_one(model):
+    a, b, c = (ExtendedKalmanFilter(model, dt=DT) for _ in range(3))
+    y = np.array([0.002, -0.001])
+    t_grid, t_off = 5 * DT, 5 * DT + 0.0007  # on the 2 ms grid, and between two steps
+    # a: the grid frame on time; b: the same 4 steps late; c: the off-grid frame 1 step late,
+    # b also gets that one 4 steps late.
+    frames = {5: [(a, y, t_grid)], 9: [(b, y, t_grid)], 6: [(a, y, t_off), (c, y, t_off)],
+              10: [(b, y, t_off)]}  # fmt: skip
+    _drive([a, b, c], model, 12, frames)
+    np.testing.assert_allclose(b.z, a.z, rtol=0, atol=1e-10)
+    np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12)
+    assert b.stats.replayed_steps > 0 and b.stats.frame_updates == 2
+    # c differs from a and b only by the grid frame it never saw.
+    assert not np.allclose(c.z, a.z)
+
+
+def test_the_gate_rejects_an_outlier_and_old_frames_are_dropped(model):
+    f = ExtendedKalmanFilter(model, EkfSettings(history=0.01), dt=DT)
+    _drive([f], model, 10, {})
+    before, rejected = f.z.copy(), f.stats.rejected
+    assert not f.update_frame(np.radians([30.0, 0.0]), f.t)
+    assert f.stats.rejected == rejected + 1
+    np.testing.assert_array_equal(f.z, before)
+    assert not f.update_frame(np.zeros(2), f.t - 0.05)
+    assert f.stats.too_old == 1
+    assert not f.update_frame(np.zeros(2), f.t + 0.01)  # from the future: refused
+
+
+def test_settings_are_validated(model):
+    with pytest.raises(ParameterError, match="gate_probability"):
+        EkfSettings(gate_probability=1.0)
+    with pytest.raises(ParameterError, match="joint_noise"):
+        EkfSettings(joint_noise=0.0)
+    with pytest.raises(ParameterError, match="dt"):
+        ExtendedKalmanFilter(model, dt=float("nan"))
+
+
+def test_it_tracks_mujocos_pendulum_and_learns_a_torque_bias():
+    bias = 0.5  # [N m] on every arm joint, unknown to the planner
+    p = prepare(SetpointTask("x", 0.1, -1), RunConfig(duration=3.0,
+                                                       plant=PlantSettings(torque_bias=bias)))
+    m, d = p.mj_model, mujoco.MjData(p.mj_model)
+    d.qpos[:] = p.q0
+    mujoco.mj_forward(m, d)
+    f = ExtendedKalmanFilter(p.pin_model, dt=DT)
+    rng = np.random.default_rng(0)
+    x = np.concatenate([d.qpos, d.qvel])
+    f.reset(x)
+    p.controller.reset(x)
+    frame_noise, period, latency = 2e-3, 1 / 120, 0.008
+    pending, next_frame, errors = [], period, []
+    for k in range(1500):
+        t = k * DT
+        x = np.concatenate([d.qpos, d.qvel])
+        if k:
+            f.predict()
+            f.update_joints(d.qpos[:4] + rng.normal(0, 5e-4, 4))
+            while pending and pending[0][0] <= t + 1e-12:
+                _, taken, y = pending.pop(0)
+                f.update_frame(y, taken)
+        if next_frame <= t + 1e-12:  # frames at 120 Hz, taken on the step grid here
+            y = d.qpos[4:6] + rng.normal(0, frame_noise, 2)
+            pending.append((t + latency, t, y))
+            next_frame += period
+        u = p.controller.step(x, t)  # the controller reads the truth; the filter follows
+        f.apply(u)
+        d.ctrl[:] = u + bias
+        mujoco.mj_step(m, d)
+        errors.append(f.state - x)
+    e = np.array(errors)[500:]
+    rms_angle = np.sqrt((e[:, 4:6] ** 2).mean())
+    assert rms_angle < 0.8 * frame_noise  # better than a single frame
+    np.testing.assert_allclose(f.disturbance, bias, atol=0.15)
+    assert f.stats.rejected == 0 and f.stats.frame_updates > 300
