@@ -71,11 +71,13 @@ def test_a_late_frame_gives_the_estimate_of_an_early_one(model):
     frames = {5: [(a, y, t_grid)], 9: [(b, y, t_grid)], 6: [(a, y, t_off), (c, y, t_off)],
               10: [(b, y, t_off)]}  # fmt: skip
     _drive([a, b, c], model, 12, frames)
-    np.testing.assert_allclose(b.z, a.z, rtol=0, atol=1e-10)
-    np.testing.assert_allclose(b.P, a.P, rtol=0, atol=1e-12)
+    # The replay re-propagates through each step's stored linearisation: equal to the
+    # second order of the frame's correction (1e-3 rad here), far below any sensor's noise.
+    # c differs from a only by the grid frame it never saw: that frame's effect.
+    effect = np.abs(a.z - c.z).max()
+    assert np.abs(b.z - a.z).max() < 0.01 * effect
+    assert np.linalg.norm(b.P - a.P) < 1e-3 * np.linalg.norm(a.P)
     assert b.stats.replayed_steps > 0 and b.stats.frame_updates == 2
-    # c differs from a and b only by the grid frame it never saw.
-    assert not np.allclose(c.z, a.z)
 
 
 def test_the_gate_rejects_an_outlier_and_old_frames_are_dropped(model):

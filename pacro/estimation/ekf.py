@@ -115,13 +115,20 @@ class ExtendedKalmanFilter:
         self.n, self.nz = n, 2 * n + N_ARM
         self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
         self._tau = np.zeros(n)
-        self._F = np.eye(self.nz)
-        self._Q = np.zeros((self.nz, self.nz))
-        # Measurement models (selection matrices) and their noise.
-        self._H_joint = np.zeros((N_ARM, self.nz))
-        self._H_joint[:, :N_ARM] = np.eye(N_ARM)
-        self._H_frame = np.zeros((2, self.nz))
-        self._H_frame[:, N_ARM:n] = np.eye(2)
+        self._F = np.eye(self.nz)  # the identity blocks stay; the dynamic ones are rewritten
+        F = self._F
+        self._blocks = (F[n : 2 * n, :n], F[n : 2 * n, n : 2 * n], F[n : 2 * n, 2 * n :],
+                        F[:n, :n], F[:n, n : 2 * n], F[:n, 2 * n :])  # fmt: skip
+        self._tmp = np.zeros((self.nz, self.nz))
+        s = self.s
+        # Process noise per unit time (random walk of d) and per unit time^2 (accelerations).
+        self._q_rate = np.concatenate([np.zeros(2 * n), np.full(N_ARM, s.disturbance_rate**2)])
+        self._q_accel = np.concatenate([np.zeros(n), np.full(N_ARM, s.arm_acceleration_noise**2),
+                                        np.full(2, s.pendulum_acceleration_noise**2),
+                                        np.zeros(N_ARM)])  # fmt: skip
+        self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
+        self._pht = {m: np.zeros((self.nz, m)) for m in (2, N_ARM)}
+        self._joints, self._hinges = slice(0, N_ARM), slice(N_ARM, n)
         self._R_joint = self.s.joint_noise**2 * np.eye(N_ARM)
         self._R_frame = self.s.pendulum_noise**2 * np.eye(2)
         self._gate = {m: float(chi2.ppf(self.s.gate_probability, m)) for m in (2, N_ARM)}
@@ -129,6 +136,12 @@ class ExtendedKalmanFilter:
         self._cap = max(2, int(math.ceil(self.s.history / self.dt)) + 2)
         self._hz = np.zeros((self._cap, self.nz))
         self._hp = np.zeros((self._cap, self.nz, self.nz))
+        # Per step: the linearisation of its full step (point, Jacobian, predicted mean), so a
+        # replay re-propagates a corrected estimate without re-evaluating the dynamics.
+        self._hlin = np.zeros((self._cap, self.nz))
+        self._hF = np.zeros((self._cap, self.nz, self.nz))
+        self._hprior = np.zeros((self._cap, self.nz))
+        self._dz = np.zeros(self.nz)
         self._hu = np.zeros((self._cap, N_ARM))
         self._hy = np.zeros((self._cap, N_ARM))
         self._has_y = np.zeros(self._cap, dtype=bool)
@@ -162,14 +175,17 @@ class ExtendedKalmanFilter:
 
     def predict(self) -> None:
         """Advance one step of ``dt`` under the applied torque."""
+        i = self._k % self._cap
+        self._hlin[i] = self.z
         self._propagate(self.dt, self.u)
+        self._hF[i], self._hprior[i] = self._F, self.z
         self._k += 1
         self.t = self._t0 + self._k * self.dt  # no drift from summing dt
         self._store()
 
     def update_joints(self, q_arm: np.ndarray) -> bool:
         """Apply the arm's encoder reading taken now; False if the gate rejected it."""
-        ok = self._update(np.asarray(q_arm, dtype=float), self._H_joint, self._R_joint, N_ARM)
+        ok = self._update(np.asarray(q_arm, dtype=float), self._joints, self._R_joint, N_ARM)
         i = self._k % self._cap
         self._hy[i], self._has_y[i] = q_arm, True
         self._hz[i], self._hp[i] = self.z, self.P
@@ -191,16 +207,24 @@ class ExtendedKalmanFilter:
         h = max(0.0, t_taken - self._ht[i0])
         if h > 1e-12:
             self._propagate(h, self._hu[i0])
-        ok = self._update(np.asarray(hinges, dtype=float), self._H_frame, self._R_frame, 2)
+        ok = self._update(np.asarray(hinges, dtype=float), self._hinges, self._R_frame, 2)
         if h <= 1e-12:
             self._hz[i0], self._hp[i0] = self.z, self.P
-        rest = self.dt - h
         for k in range(k0, self._k):  # re-propagate with each step's torque and reading
-            self._propagate(rest, self._hu[k % self._cap])
-            rest = self.dt
+            i = k % self._cap
+            if k == k0 and h > 1e-12:  # the rest of the frame's step, through the dynamics
+                self._propagate(self.dt - h, self._hu[i])
+            else:  # the step's stored linearisation about the estimate it had
+                F = self._hF[i]
+                np.subtract(self.z, self._hlin[i], out=self._dz)
+                np.matmul(F, self._dz, out=self.z)
+                self.z += self._hprior[i]
+                np.matmul(F, self.P, out=self._tmp)
+                np.matmul(self._tmp, F.T, out=self.P)
+                self.P.flat[:: self.nz + 1] += self._q_step
             j = (k + 1) % self._cap
             if self._has_y[j]:
-                self._update(self._hy[j], self._H_joint, self._R_joint, N_ARM)
+                self._update(self._hy[j], self._joints, self._R_joint, N_ARM)
             self._hz[j], self._hp[j] = self.z, self.P
             self.stats.replayed_steps += 1
         self.stats.frame_updates += ok
@@ -239,43 +263,39 @@ class ExtendedKalmanFilter:
 
     def _propagate(self, h: float, u: np.ndarray) -> None:
         """Semi-implicit Euler over ``h`` seconds, covariance through the linearisation."""
-        n, z, F = self.n, self.z, self._F
+        n, z = self.n, self.z
         q, v, d = z[self._q], z[self._v], z[self._d]
-        self._tau[:N_ARM] = u + d
-        pin.computeABADerivatives(self.model, self.data, q, v, self._tau)
-        a = self.data.ddq
-        da_dq, da_dv = self.data.ddq_dq, self.data.ddq_dv
-        minv = self.data.Minv  # upper triangle only
-        minv = np.triu(minv) + np.triu(minv, 1).T
-        dv_dq, dv_dv, dv_dd = h * da_dq, np.eye(n) + h * da_dv, h * minv[:, :N_ARM]
-        F[:] = 0.0
-        F[np.arange(self.nz), np.arange(self.nz)] = 1.0
-        F[n : 2 * n, :n] = dv_dq
-        F[n : 2 * n, n : 2 * n] = dv_dv
-        F[n : 2 * n, 2 * n :] = dv_dd
-        F[:n, :n] += h * dv_dq
-        F[:n, n : 2 * n] = h * dv_dv
-        F[:n, 2 * n :] = h * dv_dd
-        v_new = v + h * a
-        z[self._q] = q + h * v_new
-        z[self._v] = v_new
-        s, Q = self.s, self._Q
-        diag = np.concatenate([np.zeros(n), np.full(N_ARM, (s.arm_acceleration_noise * h) ** 2),
-                               np.full(2, (s.pendulum_acceleration_noise * h) ** 2),
-                               np.full(N_ARM, s.disturbance_rate**2 * h)])  # fmt: skip
-        Q[np.arange(self.nz), np.arange(self.nz)] = diag
-        self.P[:] = F @ self.P @ F.T + Q
+        np.add(u, d, out=self._tau[:N_ARM])
+        data = self.data
+        pin.computeABADerivatives(self.model, data, q, v, self._tau)  # fills Minv (full)
+        Fvq, Fvv, Fvd, Fqq, Fqv, Fqd = self._blocks
+        np.multiply(data.ddq_dq, h, out=Fvq)
+        np.multiply(data.ddq_dv, h, out=Fvv)
+        Fvv.flat[:: n + 1] += 1.0
+        np.multiply(data.Minv[:, :N_ARM], h, out=Fvd)
+        np.multiply(Fvq, h, out=Fqq)
+        Fqq.flat[:: n + 1] += 1.0
+        np.multiply(Fvv, h, out=Fqv)
+        np.multiply(Fvd, h, out=Fqd)
+        v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
+        q += h * v
+        np.matmul(self._F, self.P, out=self._tmp)
+        np.matmul(self._tmp, self._F.T, out=self.P)
+        self.P.flat[:: self.nz + 1] += self._q_rate * h + self._q_accel * (h * h)
 
-    def _update(self, y: np.ndarray, H: np.ndarray, R: np.ndarray, m: int) -> bool:
-        PHt = self.P @ H.T
-        S = H @ PHt + R
-        innovation = y - H @ self.z
+    def _update(self, y: np.ndarray, rows: slice, R: np.ndarray, m: int) -> bool:
+        """Kalman update with a reading of the state's ``rows`` (a selection: H = I[rows])."""
+        PHt = self._pht[m]
+        np.copyto(PHt, self.P[:, rows])
+        S = PHt[rows] + R
+        innovation = y - self.z[rows]
         Sinv = np.linalg.inv(S)
         if float(innovation @ Sinv @ innovation) > self._gate[m]:
             self.stats.rejected += 1
             return False
         K = PHt @ Sinv
         self.z += K @ innovation
-        IKH = np.eye(self.nz) - K @ H
-        self.P[:] = IKH @ self.P @ IKH.T + K @ R @ K.T  # Joseph form: stays symmetric PSD
+        self.P -= K @ PHt.T
+        np.add(self.P, self.P.T, out=self._tmp)  # keep it symmetric against round-off
+        np.multiply(self._tmp, 0.5, out=self.P)
         return True
