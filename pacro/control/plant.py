@@ -17,6 +17,7 @@ from ..exceptions import ParameterError, UnknownNameError
 from ..models import FRICTIONS, ModelOptions, WamParams
 
 PUSH_BODIES: tuple[str, ...] = ("tip", "forearm")
+ESTIMATORS: tuple[str, ...] = ("ekf", "none")
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
@@ -93,6 +94,14 @@ class SensingSettings:
             (``None``: every step).
         pendulum_latency_s: Age of the pendulum measurement [s].
         seed: Seed of the noise.
+        markers: Motion capture of the pole with this many markers
+            (:mod:`pacro.control.mocap`; ``None``: the hinge angles are read directly, held at
+            ``pendulum_rate_hz``). With markers, ``pendulum_rate_hz`` (default 120) and
+            ``pendulum_latency_s`` are the capture system's.
+        marker_noise: Marker noise scale [m].
+        marker_noise_law: ``uniform-direction`` (the lab's) or ``gaussian``.
+        marker_dropout: Probability a marker is missing from a frame [-].
+        estimator: ``ekf`` or ``none`` (``None``: ``ekf`` with markers, else ``none``).
     """
 
     joint_noise: float = 0.0  # [rad]
@@ -101,8 +110,17 @@ class SensingSettings:
     pendulum_rate_hz: float | None = None  # [Hz]
     pendulum_latency_s: float = 0.0  # [s]
     seed: int = 0
+    markers: int | None = None
+    marker_noise: float = 0.0  # [m]
+    marker_noise_law: str = "uniform-direction"
+    marker_dropout: float = 0.0  # [-]
+    estimator: str | None = None
 
     def __post_init__(self) -> None:
+        if self.estimator is not None and self.estimator not in ESTIMATORS:
+            raise UnknownNameError("estimator", self.estimator, ESTIMATORS)
+        if self.markers is not None:
+            self.mocap()  # validated where defined
         _finite("joint_noise", self.joint_noise, 0.0)
         _finite("encoder_resolution", self.encoder_resolution, 0.0)
         _finite("pendulum_latency_s", self.pendulum_latency_s, 0.0)
@@ -117,6 +135,22 @@ class SensingSettings:
     def exact(self) -> bool:
         """The controller sees MuJoCo's state."""
         return replace(self, seed=0) == SensingSettings()
+
+    @property
+    def resolved_estimator(self) -> str:
+        """The estimator that runs: ``ekf`` whenever the pendulum comes from markers."""
+        if self.estimator is not None:
+            return self.estimator
+        return "ekf" if self.markers is not None else "none"
+
+    def mocap(self):
+        """The motion-capture settings (markers given)."""
+        from .mocap import MocapSettings
+
+        return MocapSettings(rate_hz=self.pendulum_rate_hz or 120.0,
+                             latency_s=self.pendulum_latency_s, markers=self.markers or 4,
+                             noise_m=self.marker_noise, noise_law=self.marker_noise_law,
+                             dropout=self.marker_dropout, seed=self.seed + 1)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -257,10 +291,17 @@ class Actuator:
         self._queue = np.zeros((delay_steps + 1, nu))  # ring buffer of the last commands
         self._k = 0
         self._out = np.zeros(nu)
+        self._cmd = self._out
 
     def reset(self) -> None:
         """Forget queued commands."""
         self._k = 0
+
+    @property
+    def commanded(self) -> np.ndarray:
+        """The command acting now, after the delay, before scale and bias (what the
+        controller's side knows it sent)."""
+        return self._cmd
 
     def apply(self, u: np.ndarray) -> np.ndarray:
         """The torque applied now, given the command computed now (array reused)."""
@@ -272,6 +313,7 @@ class Actuator:
             u = self._queue[(self._k - self.delay) % n] if self._k >= self.delay else \
                 self._queue[0]  # fmt: skip
             self._k += 1
+        self._cmd = u
         if self.exact:
             self._out[:] = u
         else:

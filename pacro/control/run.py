@@ -353,7 +353,8 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     sim_dt = config.mpc.sim_dt
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg,
-                      config.plant, config.sensing, config.disturbances)  # fmt: skip
+                      config.plant, config.sensing, config.disturbances,
+                      p.pin_model)  # fmt: skip
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip

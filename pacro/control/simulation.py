@@ -11,6 +11,7 @@ import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
+from .observer import EstimatedSensing
 from .plant import Actuator, Disturbances, PlantSettings, Push, SensingSettings, Sensor
 
 log = logging.getLogger(__name__)
@@ -102,7 +103,8 @@ def _push_schedule(mj_model: mujoco.MjModel, pushes: tuple[Push, ...], steps: in
 def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
              targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG,
              plant: PlantSettings | None = None, sensing: SensingSettings | None = None,
-             disturbances: Disturbances | None = None) -> SimulationRecord:  # fmt: skip
+             disturbances: Disturbances | None = None,
+             pin_model=None) -> SimulationRecord:  # fmt: skip
     """Run ``steps`` MuJoCo steps from rest at ``q0`` with the controller in the loop.
 
     Args:
@@ -115,6 +117,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         plant: Torque scale and bias of the actuators (the model mismatch is in ``mj_model``).
         sensing: What the controller reads instead of the exact state.
         disturbances: Actuation delay and pushes.
+        pin_model: The planner's model, needed by motion capture and the estimator.
 
     Returns:
         The record, truncated at the step where the pendulum fell or the state became
@@ -139,7 +142,12 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     x = np.zeros(nq + nv)
     plant, sensing = plant or PlantSettings(), sensing or SensingSettings()
     disturbances = disturbances or Disturbances()
-    sensor = None if sensing.exact else Sensor(sensing, nq, float(mj_model.opt.timestep))
+    dt = float(mj_model.opt.timestep)
+    estimated = sensing.resolved_estimator != "none" or sensing.markers is not None
+    if estimated and pin_model is None:
+        raise ParameterError("pin_model", None, "the planner's model (sensing estimates)")
+    observer = EstimatedSensing(sensing, pin_model, nq, dt) if estimated else None
+    sensor = None if sensing.exact or estimated else Sensor(sensing, nq, dt)
     actuator = Actuator(plant, disturbances.delay_steps, nu)
     exact_actuation = actuator.exact and not actuator.delay
     pushes = _push_schedule(mj_model, disturbances.pushes, steps)
@@ -149,6 +157,8 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     if sensor is not None:
         sensor.reset(x0)
     controller.reset(x0)
+    if observer is not None:
+        observer.reset(x0, np.zeros(nu))
     fell, reason, n = False, "", steps
     for k in range(steps):
         x[:nq], x[nq:] = data.qpos, data.qvel
@@ -161,13 +171,22 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         if angle > fall_angle_deg:
             fell, reason, n = True, f"pendulum fell ({angle:.1f} deg) at t = {t[k]:.3f} s", k + 1
             break
-        u = controller.step(x if sensor is None else sensor.measure(x, k), float(t[k]))
+        if observer is not None:
+            # The markers see the pole where it is now: after mj_step the sites still hold
+            # the kinematics of the previous step's positions.
+            mujoco.mj_kinematics(mj_model, data)
+            seen = observer.measure(x, k, data.site_xpos[pivot_site], data.site_xpos[tip_site])
+        else:
+            seen = x if sensor is None else sensor.measure(x, k)
+        u = controller.step(seen, float(t[k]))
         if not np.all(np.isfinite(u)):
             fell, reason, n = True, f"controller returned non-finite torques at t = {t[k]:.3f} s", k
             break
         tau[k] = u
         applied = u if exact_actuation else actuator.apply(u)
         tau_applied[k] = applied
+        if observer is not None:
+            observer.applied(actuator.commanded if not exact_actuation else u)
         data.ctrl[:] = applied
         if pushes:
             data.xfrc_applied[:] = 0.0

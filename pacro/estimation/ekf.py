@@ -24,6 +24,9 @@ from .._numbers import is_finite
 from ..exceptions import ParameterError
 
 N_ARM = 4
+MAX_REJECTED_IN_A_ROW = 3
+"""Readings of one kind rejected in a row before the next is accepted whatever its innovation
+(the filter, not the sensor, is then wrong)."""
 
 
 @dataclass(frozen=True)
@@ -128,6 +131,7 @@ class ExtendedKalmanFilter:
                                         np.zeros(N_ARM)])  # fmt: skip
         self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
         self._pht = {m: np.zeros((self.nz, m)) for m in (2, N_ARM)}
+        self._streak = {2: 0, N_ARM: 0}
         self._joints, self._hinges = slice(0, N_ARM), slice(N_ARM, n)
         self._R_joint = self.s.joint_noise**2 * np.eye(N_ARM)
         self._R_frame = self.s.pendulum_noise**2 * np.eye(2)
@@ -166,6 +170,7 @@ class ExtendedKalmanFilter:
         self.t = self._t0 = float(t0)
         self._k = 0
         self.stats = EstimatorStats()
+        self._streak = {2: 0, N_ARM: 0}
         self._store()
 
     def apply(self, u: np.ndarray) -> None:
@@ -291,8 +296,12 @@ class ExtendedKalmanFilter:
         innovation = y - self.z[rows]
         Sinv = np.linalg.inv(S)
         if float(innovation @ Sinv @ innovation) > self._gate[m]:
-            self.stats.rejected += 1
-            return False
+            # An outlier is rare; a run of them means the filter lost track: accept then.
+            self._streak[m] += 1
+            if self._streak[m] <= MAX_REJECTED_IN_A_ROW:
+                self.stats.rejected += 1
+                return False
+        self._streak[m] = 0
         K = PHt @ Sinv
         self.z += K @ innovation
         self.P -= K @ PHt.T

@@ -1,0 +1,191 @@
+"""Motion capture of the pole as the rig has it: markers, frames at their own times, late.
+
+Markers sit on the pole at fractions of its length from the pivot. A frame is taken at
+``k / rate`` exactly (120 Hz is 120 Hz, not rounded to the 2 ms loop): the markers' true
+positions then are interpolated between the two loop steps around it. Each marker gets noise
+(the lab's law: a random direction times a magnitude uniform in [0, S]; or Gaussian, S per
+axis) and may be missing (occlusion); a frame with fewer than two markers is skipped. The
+frame is delivered ``latency`` seconds after it was taken. The pole's direction is the
+least-squares line through the visible markers (valid at any tilt), and the two hinge angles
+follow from it in the frame the hinges turn in, at the arm's joint reading.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError, UnknownNameError
+
+NOISE_LAWS: tuple[str, ...] = ("uniform-direction", "gaussian")
+
+
+@dataclass(frozen=True)
+class MocapSettings:
+    """The motion-capture system.
+
+    Attributes:
+        rate_hz: Frames per second [Hz].
+        latency_s: Delivery delay of a frame after it was taken [s].
+        markers: Number of markers on the pole.
+        marker_fractions: Their positions as fractions of the pole's length from the pivot
+            (``None``: evenly from 0.4 to 1.0).
+        noise_m: Marker noise scale S [m] (0: none).
+        noise_law: ``uniform-direction`` (a random direction times U[0, S], the lab's) or
+            ``gaussian`` (S per axis).
+        dropout: Probability that a marker is missing from a frame [-].
+        seed: Seed of noise and dropout.
+    """
+
+    rate_hz: float = 120.0  # [Hz]
+    latency_s: float = 0.0  # [s]
+    markers: int = 4
+    marker_fractions: tuple[float, ...] | None = None
+    noise_m: float = 0.0  # [m]
+    noise_law: str = "uniform-direction"
+    dropout: float = 0.0  # [-]
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not (is_finite(self.rate_hz) and self.rate_hz > 0):
+            raise ParameterError("rate_hz", self.rate_hz, "a finite number > 0 [Hz]")
+        if not (is_finite(self.latency_s) and self.latency_s >= 0):
+            raise ParameterError("latency_s", self.latency_s, "a finite number >= 0 [s]")
+        if not (isinstance(self.markers, int) and self.markers >= 2):
+            raise ParameterError("markers", self.markers, "an integer >= 2")
+        if self.marker_fractions is not None:
+            f = self.marker_fractions
+            if len(f) != self.markers or not all(is_finite(v) and 0 <= v <= 1 for v in f):
+                raise ParameterError("marker_fractions", f,
+                                     f"{self.markers} numbers in [0, 1]")  # fmt: skip
+            if len(set(f)) < 2:
+                raise ParameterError("marker_fractions", f, "at least two distinct values")
+        if not (is_finite(self.noise_m) and self.noise_m >= 0):
+            raise ParameterError("noise_m", self.noise_m, "a finite number >= 0 [m]")
+        if self.noise_law not in NOISE_LAWS:
+            raise UnknownNameError("marker noise law", self.noise_law, NOISE_LAWS)
+        if not (is_finite(self.dropout) and 0 <= self.dropout < 1):
+            raise ParameterError("dropout", self.dropout, "in [0, 1)")
+        if not (isinstance(self.seed, int) and self.seed >= 0):
+            raise ParameterError("seed", self.seed, "an integer >= 0")
+
+    @property
+    def fractions(self) -> np.ndarray:
+        """The markers' fractions of the pole's length."""
+        if self.marker_fractions is not None:
+            return np.asarray(self.marker_fractions, dtype=float)
+        return np.linspace(0.4, 1.0, self.markers)
+
+
+def line_direction(points: np.ndarray, fractions: np.ndarray) -> np.ndarray:
+    """Unit direction of the least-squares line through ``points`` (N x 3), pivot to tip.
+
+    The principal axis of the centred points; its sign makes the markers' projections grow
+    with their fraction along the pole.
+    """
+    centred = points - points.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    d = vt[0]
+    if float(np.dot(centred @ d, fractions - fractions.mean())) < 0:
+        d = -d
+    return d
+
+
+def hinge_angles(direction_local: np.ndarray) -> tuple[float, float]:
+    """The two hinge angles [rad] that point the pole along ``direction_local``.
+
+    ``direction_local`` is the pole's unit direction in the frame the first hinge turns in
+    (hinge x, then hinge y; the pole along z at zero): d = Rx(a) Ry(b) e_z =
+    (sin b, -sin a cos b, cos a cos b).
+    """
+    b = math.asin(max(-1.0, min(1.0, float(direction_local[0]))))
+    a = math.atan2(-float(direction_local[1]), float(direction_local[2]))
+    return a, b
+
+
+class MotionCapture:
+    """Frames of the pole's markers from the simulation's truth (built once).
+
+    Call :meth:`observe` at every loop step with the true pivot and tip positions and the arm's
+    joint reading; :meth:`deliver` returns the frames due by then as ``(time taken [s], hinge
+    angles [rad])``.
+
+    Args:
+        settings: The motion-capture system.
+        model: The planner's Pinocchio model (for the frame the hinges turn in).
+        dt: Loop period [s].
+    """
+
+    def __init__(self, settings: MocapSettings, model: pin.Model, dt: float) -> None:
+        self.s, self.model, self.data, self.dt = settings, model, model.createData(), dt
+        self._fractions = settings.fractions
+        self._hinge = model.getJointId("pendulum_x")
+        self._q = pin.neutral(model)
+        self._queue: deque = deque()
+        self.frames_taken = self.frames_skipped = 0
+        self.reset()
+
+    def reset(self) -> None:
+        """Start again at time 0 (the first frame is taken at t = 0)."""
+        self._rng = np.random.default_rng(self.s.seed)
+        self._next = 0  # index of the next frame to take
+        self._prev: tuple | None = None
+        self._queue.clear()
+        self.frames_taken = self.frames_skipped = 0
+
+    def observe(self, t: float, pivot: np.ndarray, tip: np.ndarray, q_arm: np.ndarray) -> None:
+        """The truth at loop time ``t``: take every frame due in the step that ended now."""
+        period = 1.0 / self.s.rate_hz
+        while self._next * period <= t + 1e-12:
+            taken = self._next * period
+            if self._prev is None or taken >= t - 1e-12:
+                p0, p1, qa = pivot, tip, q_arm
+            else:  # between the previous step and now: the truth and the arm's reading then
+                t0, pv0, tp0, qa0 = self._prev
+                w = (taken - t0) / (t - t0)
+                p0, p1 = pv0 + w * (pivot - pv0), tp0 + w * (tip - tp0)
+                qa = qa0 + w * (q_arm - qa0)
+            hinges = self._frame(p0, p1, qa)
+            self.frames_taken += 1
+            if hinges is None:
+                self.frames_skipped += 1
+            else:
+                self._queue.append((taken + self.s.latency_s, taken, hinges))
+            self._next += 1
+        self._prev = (t, pivot.copy(), tip.copy(), np.array(q_arm, dtype=float))
+
+    def deliver(self, t: float) -> list[tuple[float, np.ndarray]]:
+        """The frames delivered by time ``t``, oldest first."""
+        out = []
+        while self._queue and self._queue[0][0] <= t + 1e-12:
+            _, taken, hinges = self._queue.popleft()
+            out.append((taken, hinges))
+        return out
+
+    def _frame(self, pivot: np.ndarray, tip: np.ndarray, q_arm: np.ndarray):
+        s, f = self.s, self._fractions
+        points = pivot + f[:, None] * (tip - pivot)
+        if s.noise_m > 0:
+            if s.noise_law == "gaussian":
+                points = points + self._rng.normal(0.0, s.noise_m, points.shape)
+            else:
+                direction = self._rng.normal(size=points.shape)
+                direction /= np.linalg.norm(direction, axis=1, keepdims=True)
+                points = points + direction * self._rng.uniform(0.0, s.noise_m,
+                                                                (len(f), 1))  # fmt: skip
+        visible = np.ones(len(f), dtype=bool)
+        if s.dropout > 0:
+            visible = self._rng.random(len(f)) >= s.dropout
+            if visible.sum() < 2 or len(set(f[visible])) < 2:
+                return None
+        d = line_direction(points[visible], f[visible])
+        self._q[: len(q_arm)] = q_arm
+        pin.forwardKinematics(self.model, self.data, self._q)
+        j = self._hinge
+        rotation = (self.data.oMi[self.model.parents[j]] * self.model.jointPlacements[j]).rotation
+        return np.array(hinge_angles(rotation.T @ d))

@@ -1,0 +1,88 @@
+"""What the controller reads on the rig: joint encoders and motion capture through an EKF.
+
+:class:`EstimatedSensing` is the loop's sensor when the pendulum comes from motion capture or
+an estimator is asked for: the arm's encoders (noise, quantisation) every step, the pole's
+markers at their own rate and latency (:mod:`pacro.control.mocap`), fused by
+:class:`~pacro.estimation.ExtendedKalmanFilter` with the torques the actuators were commanded.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+import pinocchio as pin
+
+from ..estimation import EkfSettings, ExtendedKalmanFilter
+from .mocap import MotionCapture
+from .plant import SensingSettings, Sensor
+
+N_ARM = 4
+JOINT_NOISE_FLOOR = 5e-5
+"""The filter's joint noise when the readings have none [rad]: the one-step prediction of an
+exact reading is not exact (the plant is MuJoCo, not the planner's model)."""
+
+
+def frame_angle_noise(sensing: SensingSettings, pole_length: float) -> float:
+    """Standard deviation of a hinge angle from one frame's line fit [rad] (an estimate).
+
+    A marker's per-axis noise (S / 3 for the lab's law: a random direction times U[0, S];
+    S for Gaussian) over the lever of the markers' spread along the pole, averaged over the
+    markers; at least 1e-4 rad so a noiseless capture still leaves the filter some doubt.
+    """
+    m = sensing.mocap()
+    per_axis = m.noise_m / 3.0 if m.noise_law == "uniform-direction" else m.noise_m
+    spread = float(np.std(m.fractions)) * pole_length
+    return max(1e-4, per_axis / (spread * math.sqrt(m.markers)))
+
+
+class EstimatedSensing:
+    """Encoders + motion capture + EKF (built once; :meth:`reset`, :meth:`measure`).
+
+    Args:
+        sensing: The sensors (markers, rates, noise) and the estimator.
+        model: The planner's Pinocchio model (the filter's and the capture's).
+        nq: Joints of the plant.
+        dt: Loop period [s].
+    """
+
+    def __init__(self, sensing: SensingSettings, model: pin.Model, nq: int, dt: float) -> None:
+        self.s, self.dt = sensing, dt
+        joints_only = replace(sensing, pendulum_rate_hz=None, pendulum_latency_s=0.0,
+                              velocity_filter_hz=None, markers=None)  # fmt: skip
+        self.encoders = Sensor(joints_only, nq, dt)
+        data = model.createData()
+        pin.framesForwardKinematics(model, data, pin.neutral(model))
+        hinge = model.getJointId("pendulum_x")
+        pole = float(np.linalg.norm(data.oMf[model.getFrameId("pendulum_tip")].translation
+                                    - data.oMi[hinge].translation))  # fmt: skip
+        self.mocap = MotionCapture(sensing.mocap(), model, dt)
+        self.filter = ExtendedKalmanFilter(model, EkfSettings(
+            joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
+            pendulum_noise=frame_angle_noise(sensing, pole)), dt)  # fmt: skip
+        self._out = np.zeros(2 * nq)
+
+    def reset(self, x0: np.ndarray, u0: np.ndarray) -> None:
+        """Start at the known initial state (at rest), torque ``u0`` acting."""
+        self.encoders.reset(x0)
+        self.mocap.reset()
+        self.filter.reset(x0, 0.0, u0)
+
+    def measure(self, x: np.ndarray, k: int, pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
+        """The estimated state at step ``k`` from this step's readings (array reused)."""
+        t = k * self.dt
+        q_arm = self.encoders.measure(x, k)[:N_ARM]
+        f = self.filter
+        if k:
+            f.predict()
+            f.update_joints(q_arm)
+        self.mocap.observe(t, pivot, tip, q_arm)
+        for taken, hinges in self.mocap.deliver(t):
+            f.update_frame(hinges, taken)
+        self._out[:] = f.state
+        return self._out
+
+    def applied(self, u: np.ndarray) -> None:
+        """The torques commanded to act from now (what the rig's controller knows)."""
+        self.filter.apply(u)
