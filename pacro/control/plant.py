@@ -299,8 +299,7 @@ class Actuator:
 
     @property
     def commanded(self) -> np.ndarray:
-        """The command acting now, after the delay, before scale and bias (what the
-        controller's side knows it sent)."""
+        """The command acting now: after the delay, before scale and bias (what was sent)."""
         return self._cmd
 
     def apply(self, u: np.ndarray) -> np.ndarray:
