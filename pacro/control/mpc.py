@@ -8,6 +8,7 @@ from dataclasses import dataclass, field
 
 import crocoddyl
 import numpy as np
+import pinocchio as pin
 
 from ..exceptions import ParameterError
 from .problem import N_ARM, ProblemFactory
@@ -121,6 +122,17 @@ class MpcController:
         self._feedback = settings.feedback
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
+        # Computation delay: the policy of a solve (its first two nodes' torques, gains and
+        # nominal states) acts from `delay` steps after the state it started from.
+        self._delay = settings.compute_delay
+        if self._delay:
+            nx, ndx = factory.state.nx, factory.state.ndx
+            self._policies = [_Policy(f, self.nu, nx, ndx) for _ in range(2)]
+            self._active, self._pending_at = 0, -1
+            self._active_start = 0
+            self._model, self._data = factory.model, factory.model.createData()
+            self._tau = np.zeros(factory.model.nv)
+            self._xf = np.zeros(nx)
 
     # -- internals --------------------------------------------------------------------------
     def _set_references(self, sim_step: int) -> None:
@@ -172,6 +184,20 @@ class MpcController:
             np.add(nominal, x, out=nominal)
         return done
 
+    def _forecast(self, x: np.ndarray, start: int) -> np.ndarray:
+        """The state ``delay`` steps ahead under the active policy from its index ``start``:
+        where the next solution's torques will act (the planner's model, MuJoCo's Euler)."""
+        policy, dt = self._policies[self._active], self.settings.sim_dt
+        xf, nq = self._xf, self._model.nq
+        xf[:] = x
+        for i in range(self._delay):
+            self._tau[:N_ARM] = np.clip(policy.torque(xf, start + i, self._feedback),
+                                        -self._limits, self._limits)  # fmt: skip
+            a = pin.aba(self._model, self._data, xf[:nq], xf[nq:], self._tau)
+            xf[nq:] += dt * a
+            xf[:nq] += dt * xf[nq:]
+        return xf
+
     # -- public API -------------------------------------------------------------------------
     def reset(self, x0: np.ndarray) -> None:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
@@ -180,6 +206,33 @@ class MpcController:
         self._u[:] = self.factory.u_ref[:N_ARM]
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,
                     False)  # fmt: skip
+        if self._delay:
+            self._active, self._pending_at, self._active_start = 0, -1, 0
+            self._policies[0].load(self.solver, x0, self.settings.factor)
+
+    def _step_delayed(self, x: np.ndarray, t: float) -> np.ndarray:
+        """:meth:`step` with a computation delay."""
+        f, s = self.settings.factor, self._step
+        if s == self._pending_at:  # the solution started `delay` steps ago acts from now
+            self._active, self._active_start, self._pending_at = 1 - self._active, s, -1
+        if s % f == 0:
+            start = time.perf_counter()
+            sim_step = min(int(round(t / self.settings.sim_dt)) + self._delay,
+                           self._last_solve_step)  # fmt: skip
+            x_act = self._forecast(x, s - self._active_start)
+            done = self._solve(x_act, sim_step, self._iterations, True)
+            self._policies[1 - self._active].load(self.solver, x_act, f)
+            self._pending_at = s + self._delay
+            self.stats.times.append(time.perf_counter() - start)
+            self.stats.iterations.append(done)
+            self.stats.costs.append(float(self.solver.cost))
+            if self._barrier_data:
+                self.stats.barrier_active.append(sum(d.cost > 0.0 for d in self._barrier_data))
+        policy = self._policies[self._active]
+        self._u[:] = policy.torque(x, s - self._active_start, self._feedback)
+        self._step += 1
+        np.clip(self._u, -self._limits, self._limits, out=self._u)
+        return self._u
 
     def step(self, x: np.ndarray, t: float) -> np.ndarray:
         """Arm torques for state ``x`` (q, v) at simulation time ``t`` [s].
@@ -187,6 +240,8 @@ class MpcController:
         Re-solves every ``factor`` calls (from the state given), holding the torque or applying
         the feedback gains in between. The returned array is reused by the next call.
         """
+        if self._delay:
+            return self._step_delayed(x, t)
         f = self.settings.factor
         j = self._step % f
         if j == 0:
@@ -206,3 +261,37 @@ class MpcController:
         self._step += 1
         np.clip(self._u, -self._limits, self._limits, out=self._u)
         return self._u
+
+
+class _Policy:
+    """A solution's first two nodes as a policy over up to ``2 f`` steps (built once).
+
+    Step ``i`` of the policy applies node ``n = i // f``'s torque, with its feedback gains
+    about the nominal state interpolated between that node's state and the next.
+    """
+
+    def __init__(self, f: int, nu: int, nx: int, ndx: int) -> None:
+        self.f = f
+        self.u = np.zeros((2, nu))
+        self.K = np.zeros((2, nu, ndx))
+        self.nominal = np.zeros((2 * f + 1, nx))
+        self._w = (np.arange(f + 1) / f)[:, None]
+
+    def load(self, solver, x0: np.ndarray, f: int) -> None:
+        """Take the solver's solution that starts at ``x0``."""
+        xs, us, K = solver.xs, solver.us, solver.K
+        n = min(2, len(us))
+        for i in range(2):
+            self.u[i] = us[min(i, n - 1)]
+            self.K[i] = K[min(i, n - 1)]
+        x1, x2 = xs[1], xs[min(2, len(xs) - 1)]
+        self.nominal[: f + 1] = x0 + self._w * (x1 - x0)
+        self.nominal[f:] = x1 + self._w * (x2 - x1)
+
+    def torque(self, x: np.ndarray, i: int, feedback: bool) -> np.ndarray:
+        """The torque of step ``i`` at state ``x`` (arm joints)."""
+        i = min(i, 2 * self.f - 1)
+        n = i // self.f
+        if not feedback:
+            return self.u[n, :N_ARM]
+        return (self.u[n] - self.K[n] @ (x - self.nominal[i]))[:N_ARM]

@@ -31,6 +31,11 @@ headline run cut its median online solve by about 15 % where the second core is 
 (``benchmarks/results/node_costs.md``); the nodes are too small for more to pay."""
 
 
+def _check_delay(delay: object, factor: int) -> None:
+    if not (isinstance(delay, int) and not isinstance(delay, bool) and 0 <= delay <= factor):
+        raise ParameterError("compute_delay", delay, f"an integer in [0, factor = {factor}]")
+
+
 def available_threads() -> int:
     """Threads a problem of this process may use: its cores, at most :data:`MAX_THREADS`."""
     import os
@@ -76,6 +81,8 @@ class MpcSettings:
         angle_beta: PMPC: scale of the preplanned angle profile that bounds the tilt [-].
         angle_margin: PMPC: added to the bound [rad].
         pmpc_formulation: PMPC's tilt costs, one of :data:`PMPC_FORMULATIONS`.
+        compute_delay: Simulation steps between the state a solve starts from and the instant
+            its torques act (the solve's own time on the rig; 0: none; at most ``factor``).
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
         threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
@@ -104,6 +111,7 @@ class MpcSettings:
     pmpc_formulation: str = "pacro"
     problem: ProblemSettings | None = None
     threads: int | None = None
+    compute_delay: int = 0
 
     def __post_init__(self) -> None:
         if self.strategy not in STRATEGIES:
@@ -112,6 +120,7 @@ class MpcSettings:
             raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         for name in ("horizon", "factor", "warmup_iterations"):
             _positive_int(name, getattr(self, name))
+        _check_delay(self.compute_delay, self.factor)
         _positive_int("max_iterations", self.max_iterations, allow_none=True)
         _positive_int("tail_factor", self.tail_factor, allow_none=True)
         _positive_int("threads", self.threads, allow_none=True)
@@ -213,6 +222,8 @@ class ControllerSettings:
             ``report`` formulation's zero tilt weights among them).
         pmpc_formulation: PMPC's tilt costs (:data:`PMPC_FORMULATIONS`; plain MPC:
             ``"pacro"``).
+        compute_delay: Steps from the state a solve starts from to the instant its torques
+            act; meanwhile the previous solution's torques and gains act.
     """
 
     horizon: int
@@ -226,8 +237,10 @@ class ControllerSettings:
     solver: SolverSettings
     problem: ProblemSettings
     pmpc_formulation: str = "pacro"
+    compute_delay: int = 0
 
     def __post_init__(self) -> None:
+        _check_delay(self.compute_delay, self.factor)
         _positive_int("horizon", self.horizon)
         if self.pmpc_formulation not in PMPC_FORMULATIONS:
             raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)

@@ -181,6 +181,7 @@ class _Common:
             solver=solver,
             problem=problem,
             pmpc_formulation=formulation,
+            compute_delay=request.compute_delay,
         )
         plan = plan_problem = None
         if controller == "pmpc":
