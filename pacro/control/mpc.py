@@ -185,8 +185,10 @@ class MpcController:
         return done
 
     def _forecast(self, x: np.ndarray, start: int) -> np.ndarray:
-        """The state ``delay`` steps ahead under the active policy from its index ``start``:
-        where the next solution's torques will act (the planner's model, MuJoCo's Euler).
+        """The state ``delay`` steps ahead under the active policy from its index ``start``.
+
+        That is where the next solution's torques will act (the planner's model, MuJoCo's
+        Euler).
         """
         policy, dt = self._policies[self._active], self.settings.sim_dt
         xf, nq = self._xf, self._model.nq
