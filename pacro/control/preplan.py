@@ -55,6 +55,7 @@ class Preplan:
         states: Planned states per simulation step (linear interpolation of ``xs``).
         xs: Planned states at the plan's nodes.
         us: Planned controls at the plan's nodes.
+        K: FDDP's feedback gains at the plan's nodes (nodes x nu x ndx).
         solve_time: Wall time of the FDDP solve [s].
         iterations: FDDP iterations.
         converged: Whether FDDP met its stopping criterion.
@@ -69,6 +70,7 @@ class Preplan:
     solve_time: float
     iterations: int
     converged: bool
+    K: np.ndarray | None = None
 
 
 def preplan(factory: ProblemFactory, task: Trajectory, settings: PreplanSettings) -> Preplan:
@@ -114,4 +116,4 @@ def preplan(factory: ProblemFactory, task: Trajectory, settings: PreplanSettings
     tilt = np.degrees(np.arccos(np.clip([pin.exp3(r)[2, 2] for r in rot_grid], -1.0, 1.0)))
     states = np.column_stack([np.interp(task.t, node_t, xs[:, i]) for i in range(xs.shape[1])])
     return Preplan(tip, rot_grid, tilt, states, xs, us, elapsed, int(solver.iter),
-                   bool(converged))  # fmt: skip
+                   bool(converged), np.array(solver.K))  # fmt: skip

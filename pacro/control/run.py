@@ -22,6 +22,7 @@ from .metrics import (
     tracking_errors,
     window_mean,
 )
+from .lqr import LqrController
 from .mpc import MpcController
 from .outcome import classify
 from .plant import Disturbances, PlantSettings, SensingSettings
@@ -34,7 +35,7 @@ from .tasks import Task, task_name
 
 log = logging.getLogger(__name__)
 
-CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc")
+CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc", "lqr")
 
 
 @dataclass(frozen=True)
@@ -322,13 +323,16 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     target = task.build(factory.tip_position(x0), settings.duration, sim_dt)
     check_reach(pin_model, target.t, target.p)
     plan, reference, profile, states = None, target, None, None
-    if settings.controller == "pmpc":
+    if settings.controller in ("pmpc", "lqr"):
         plan_factory = ProblemFactory(pin_model, x0, limits, settings.preplan_problem)
         plan = preplan(plan_factory, target, settings.preplan)
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
         reference, profile, states = plan.tip, plan.rotation, plan.states
-    controller = MpcController(factory, reference, mpc, angle_profile=profile,
-                               state_plan=states)  # fmt: skip
+    if settings.controller == "lqr":
+        controller = LqrController(plan, settings.preplan.node_dt, limits)
+    else:
+        controller = MpcController(factory, reference, mpc, angle_profile=profile,
+                                   state_plan=states)  # fmt: skip
     return PreparedRun(settings, params, plant_params, pin_model, mj_model, q0, target,
                        controller, plan)  # fmt: skip
 

@@ -184,7 +184,7 @@ class _Common:
             compute_delay=request.compute_delay,
         )
         plan = plan_problem = None
-        if controller == "pmpc":
+        if controller in ("pmpc", "lqr"):  # LQR runs along the plan PMPC would follow
             plan = preplan or (SETPOINT_PREPLAN if setpoint else PATH_PREPLAN)
             # The plan keeps the online problem's torque margin, so the MPC can follow it.
             plan_problem = ProblemSettings(
