@@ -14,6 +14,7 @@ from .._numbers import is_finite
 from .._provenance import provenance
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
+from .lqr import LqrController
 from .metrics import (
     Metrics,
     barrier_share,
@@ -22,7 +23,6 @@ from .metrics import (
     tracking_errors,
     window_mean,
 )
-from .lqr import LqrController
 from .mpc import MpcController
 from .outcome import classify
 from .plant import Disturbances, PlantSettings, SensingSettings
