@@ -12,7 +12,8 @@ EXTRA_NAMES = (
     "pendulum_length", "pendulum_mass", "pendulum_radius", "torque_limits", "friction",
     "plant_pendulum_mass", "plant_pendulum_length", "plant_friction", "plant_armature",
     "torque_scale", "torque_bias", "joint_noise", "encoder_resolution", "velocity_filter",
-    "pendulum_rate", "pendulum_latency", "seed", "delay_steps", "pushes",
+    "pendulum_rate", "pendulum_latency", "seed", "delay_steps", "pushes", "markers",
+    "marker_noise", "marker_noise_law", "marker_dropout", "estimator",
 )  # fmt: skip
 
 
@@ -36,6 +37,11 @@ EXTRA_FIELDS: dict[str, tuple[str, str]] = {
     "seed": ("sensing", "seed"),
     "delay_steps": ("disturbances", "delay_steps"),
     "pushes": ("disturbances", "pushes"),
+    "markers": ("sensing", "markers"),
+    "marker_noise": ("sensing", "marker_noise"),
+    "marker_noise_law": ("sensing", "marker_noise_law"),
+    "marker_dropout": ("sensing", "marker_dropout"),
+    "estimator": ("sensing", "estimator"),
 }
 """Each option of :func:`plant_options` -> (RunConfig field, field of that dataclass)."""
 assert set(EXTRA_FIELDS) == set(EXTRA_NAMES)
@@ -78,6 +84,19 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="Age of the pendulum measurement [s]."),
         click.option("--seed", type=click.IntRange(min=0), default=0, show_default=True,
                      help="Seed of the sensor noise."),
+        click.option("--markers", type=click.IntRange(min=2), default=None,
+                     help="Motion capture of the pole with N markers (rate and latency: "
+                          "--pendulum-rate, default 120 Hz, and --pendulum-latency)."),
+        click.option("--marker-noise", type=click.FloatRange(min=0), default=0.0,
+                     show_default=True, help="Marker noise scale S [m]."),
+        click.option("--marker-noise-law", type=click.Choice(["uniform-direction", "gaussian"]),
+                     default="uniform-direction", show_default=True,
+                     help="A random direction x U[0, S] (the lab's), or S per axis."),
+        click.option("--marker-dropout", type=click.FloatRange(0, 1, max_open=True),
+                     default=0.0, show_default=True,
+                     help="Probability a marker is missing from a frame."),
+        click.option("--estimator", type=click.Choice(["ekf", "none"]), default=None,
+                     help="State estimator [default: ekf with markers, else none]."),
         click.option("--delay-steps", type=int, default=0, show_default=True,
                      help="Torques applied this many 2 ms steps late."),
         click.option("--push", "pushes", multiple=True, metavar="T,IMPULSE,AXIS[,BODY]",
@@ -117,6 +136,8 @@ def run_extras(o: dict[str, Any]) -> dict[str, Any]:
                                o["torque_bias"]),
         "sensing": SensingSettings(o["joint_noise"], o["encoder_resolution"],
                                    o["velocity_filter"], o["pendulum_rate"],
-                                   o["pendulum_latency"], o["seed"]),
+                                   o["pendulum_latency"], o["seed"], o["markers"],
+                                   o["marker_noise"], o["marker_noise_law"],
+                                   o["marker_dropout"], o["estimator"]),
         "disturbances": Disturbances(o["delay_steps"], tuple(_push(p) for p in o["pushes"])),
     }

@@ -16,6 +16,7 @@ from ._run_options import plant_options, run_extras
 def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the run commands."""
     from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
+    from ..control.rig import RIG_PRESETS
     from ..models import CONFIGURATIONS
 
     opts = [
@@ -38,6 +39,13 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      default="pacro", show_default=True,
                      help="PMPC's tilt costs: pacro (upright cost, terminal pull, barrier) or "
                           "report (only the clipped barrier at beta x the plan's tilt)."),
+        click.option("--compute-delay", type=click.IntRange(min=0), default=0,
+                     show_default=True,
+                     help="Steps (2 ms) from the state a solve starts from to when its torques "
+                          "act; meanwhile the previous solution acts (at most --factor)."),
+        click.option("--rig", type=click.Choice(RIG_PRESETS), default=None,
+                     help="A real setup's sensing, friction and delays (lab: the lab's WAM); "
+                          "options given beside it win."),
         click.option("--max-iterations", type=click.IntRange(min=1), default=None,
                      help="Solver iterations per control step (default: the strategy's)."),
         click.option("--deadline-budget/--no-deadline-budget", default=True,
@@ -66,7 +74,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
 
 # Options whose change makes the strategy resolve the run again.
 _RESOLVING = ("controller", "horizon", "factor", "strategy", "deadline_budget", "beta",
-              "pmpc_formulation")
+              "pmpc_formulation", "compute_delay", "rig")
 _RUN_LEVEL = {"configuration": "configuration", "preset": "preset", "duration": "duration",
               "fall_angle": "fall_angle_deg"}  # fmt: skip
 
@@ -95,7 +103,8 @@ def _request(o: dict[str, Any], settings=None):
         "disturbances": settings.disturbances}  # fmt: skip
     mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
                       max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"],
-                      angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"])
+                      angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"],
+                      compute_delay=o["compute_delay"])
     return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
                         "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
                         **run_extras(o), **base}, controller=o["controller"], mpc=mpc)
@@ -151,6 +160,10 @@ def _execute(task, **o: Any) -> None:
     ctx = click.get_current_context()
     given = _given(ctx)
     task_params = {p.name for p in ctx.command.params} - _run_option_names()
+    if o["rig"] is not None:  # the preset's values, under the options given beside it
+        from ..control.rig import rig_options
+
+        o = {**o, **{k: v for k, v in rig_options(o["rig"]).items() if k not in given}}
     out_dir, video = o["out_dir"], o["video"]
     if video and out_dir is None:
         raise click.UsageError("--video needs --out DIR")

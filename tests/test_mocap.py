@@ -1,0 +1,83 @@
+"""Motion capture: line fit at any tilt, hinge angles, frames at their own times, dropout."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from pacro.cli import main
+from pacro.control.mocap import MocapSettings, MotionCapture, hinge_angles, line_direction
+from pacro.exceptions import ParameterError, UnknownNameError
+from pacro.models import get_configuration, load_pinocchio, preset_params
+
+
+@pytest.fixture(scope="module")
+def model():
+    return load_pinocchio(preset_params("default", "rotated"))
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(0.0, np.pi), st.floats(-np.pi, np.pi))
+def test_the_line_fit_recovers_any_direction(polar, azimuth):
+    d = np.array([np.sin(polar) * np.cos(azimuth), np.sin(polar) * np.sin(azimuth),
+                  np.cos(polar)])  # fmt: skip
+    f = np.linspace(0.4, 1.0, 4)
+    points = np.array([0.1, -0.2, 1.5]) + 0.3 * f[:, None] * d
+    np.testing.assert_allclose(line_direction(points, f), d, atol=1e-9)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(-1.2, 1.2), st.floats(-1.2, 1.2))
+def test_hinge_angles_invert_the_hinges(a, b):
+    rx, ry = pin.utils.rotate("x", a), pin.utils.rotate("y", b)
+    assert hinge_angles(rx @ ry @ np.array([0.0, 0.0, 1.0])) == pytest.approx((a, b), abs=1e-9)
+
+
+def _sites(model, q):
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    j = model.getJointId("pendulum_x")
+    return data.oMi[j].translation.copy(), data.oMf[model.getFrameId("pendulum_tip")].translation
+
+
+def test_frames_are_taken_at_their_own_times_and_arrive_late(model):
+    q = np.array(get_configuration("rotated").q, dtype=float)
+    q[4:] = (0.05, -0.03)
+    pivot, tip = _sites(model, q)
+    mc = MotionCapture(MocapSettings(rate_hz=120.0, latency_s=0.008), model, 0.002)
+    frames = []
+    for k in range(60):  # 0.12 s of a still pole
+        t = k * 0.002
+        mc.observe(t, pivot, tip, q[:4])
+        frames += [(t, taken, h) for taken, h in mc.deliver(t)]
+    taken = np.array([f[1] for f in frames])
+    np.testing.assert_allclose(taken, np.arange(len(taken)) / 120.0, atol=1e-12)  # not rounded
+    arrival = np.array([f[0] for f in frames])
+    assert np.all(arrival >= taken + 0.008 - 1e-12) and np.all(arrival < taken + 0.010)
+    np.testing.assert_allclose(frames[0][2], q[4:], atol=1e-9)
+
+
+def test_dropout_skips_frames_with_fewer_than_two_markers(model):
+    q = np.array(get_configuration("rotated").q, dtype=float)
+    pivot, tip = _sites(model, q)
+    mc = MotionCapture(MocapSettings(rate_hz=500.0, markers=2, dropout=0.5, seed=3), model,
+                       0.002)  # fmt: skip
+    for k in range(500):
+        mc.observe(k * 0.002, pivot, tip, q[:4])
+    # both of 2 markers visible with probability 0.25
+    assert 0.6 < mc.frames_skipped / mc.frames_taken < 0.9
+
+
+def test_settings_and_cli_refuse_bad_values(tmp_path):
+    with pytest.raises(ParameterError, match="markers"):
+        MocapSettings(markers=1)
+    with pytest.raises(UnknownNameError, match="gaussian"):
+        MocapSettings(noise_law="laplace")
+    bad = CliRunner().invoke(main, ["run-setpoint", "--rig", "shop", "--show-settings"])
+    assert bad.exit_code == 2 and "lab" in bad.output
+    shown = CliRunner().invoke(main, ["run-setpoint", "--rig", "lab", "--marker-noise", "0",
+                                      "--show-settings"])  # fmt: skip
+    assert shown.exit_code == 0, shown.output
+    assert '"marker_noise": 0.0' in shown.output and '"markers": 4' in shown.output
