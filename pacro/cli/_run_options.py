@@ -95,8 +95,10 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--marker-dropout", type=click.FloatRange(0, 1, max_open=True),
                      default=0.0, show_default=True,
                      help="Probability a marker is missing from a frame."),
-        click.option("--estimator", type=click.Choice(["ekf", "none"]), default=None,
-                     help="State estimator [default: ekf with markers, else none]."),
+        click.option("--estimator", type=click.Choice(["ekf", "luenberger", "none"]),
+                     default=None,
+                     help="State estimator: ekf, luenberger (the lab's) or none [default: ekf "
+                          "with markers, else none]."),
         click.option("--delay-steps", type=int, default=0, show_default=True,
                      help="Torques applied this many 2 ms steps late."),
         click.option("--push", "pushes", multiple=True, metavar="T,IMPULSE,AXIS[,BODY]",

@@ -14,7 +14,7 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from ..estimation import EkfSettings, ExtendedKalmanFilter
+from ..estimation import EkfSettings, ExtendedKalmanFilter, LuenbergerObserver
 from .mocap import MotionCapture
 from .plant import SensingSettings, Sensor
 
@@ -58,9 +58,12 @@ class EstimatedSensing:
         pole = float(np.linalg.norm(data.oMf[model.getFrameId("pendulum_tip")].translation
                                     - data.oMi[hinge].translation))  # fmt: skip
         self.mocap = MotionCapture(sensing.mocap(), model, dt)
-        self.filter = ExtendedKalmanFilter(model, EkfSettings(
-            joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
-            pendulum_noise=frame_angle_noise(sensing, pole)), dt)  # fmt: skip
+        if sensing.resolved_estimator == "luenberger":
+            self.filter = LuenbergerObserver(model, dt=dt)
+        else:
+            self.filter = ExtendedKalmanFilter(model, EkfSettings(
+                joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
+                pendulum_noise=frame_angle_noise(sensing, pole)), dt)  # fmt: skip
         self._out = np.zeros(2 * nq)
 
     def reset(self, x0: np.ndarray, u0: np.ndarray) -> None:

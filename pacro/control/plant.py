@@ -17,7 +17,7 @@ from ..exceptions import ParameterError, UnknownNameError
 from ..models import FRICTIONS, ModelOptions, WamParams
 
 PUSH_BODIES: tuple[str, ...] = ("tip", "forearm")
-ESTIMATORS: tuple[str, ...] = ("ekf", "none")
+ESTIMATORS: tuple[str, ...] = ("ekf", "luenberger", "none")
 _AXES = {"x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0)}
 
 
@@ -101,7 +101,8 @@ class SensingSettings:
         marker_noise: Marker noise scale [m].
         marker_noise_law: ``uniform-direction`` (the lab's) or ``gaussian``.
         marker_dropout: Probability a marker is missing from a frame [-].
-        estimator: ``ekf`` or ``none`` (``None``: ``ekf`` with markers, else ``none``).
+        estimator: ``ekf``, ``luenberger`` (the lab's) or ``none`` (``None``: ``ekf`` with
+            markers, else ``none``).
     """
 
     joint_noise: float = 0.0  # [rad]

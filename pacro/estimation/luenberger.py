@@ -1,0 +1,116 @@
+"""The lab's observer, for the comparison: an extended Luenberger observer on positions.
+
+The state is predicted with the planner's model (semi-implicit Euler under the applied
+torques) and corrected with constant gains on the position innovation of each reading:
+``q += LP e``, ``v += LD e`` and, for the arm, ``d += LI e`` (a torque offset). A tick
+without a reading is not corrected. A late frame is applied when it arrives, as on the rig
+(``rig.md``: gains LP 0.25, LD 25, LI 0 on the real robot).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError
+from .ekf import N_ARM, EstimatorStats
+
+
+@dataclass(frozen=True)
+class LuenbergerSettings:
+    """Gains of :class:`LuenbergerObserver` (per reading).
+
+    Attributes:
+        position_gain: LP [-].
+        velocity_gain: LD, velocity correction per position error of a reading [1/s].
+        integral_gain: LI, arm torque offset correction per position error [N m / rad].
+    """
+
+    position_gain: float = 0.25  # [-]
+    velocity_gain: float = 25.0  # [1/s]
+    integral_gain: float = 0.0  # [N m / rad]
+
+    def __post_init__(self) -> None:
+        for name in ("position_gain", "velocity_gain", "integral_gain"):
+            value = getattr(self, name)
+            if not (is_finite(value) and value >= 0):
+                raise ParameterError(name, value, "a finite number >= 0")
+
+
+class LuenbergerObserver:
+    """Model prediction + constant-gain correction (built once; the EKF's interface).
+
+    Args:
+        model: The planner's Pinocchio model.
+        settings: Gains.
+        dt: Loop period [s].
+    """
+
+    def __init__(self, model: pin.Model, settings: LuenbergerSettings | None = None,
+                 dt: float = 0.002) -> None:  # fmt: skip
+        if not (is_finite(dt) and dt > 0):
+            raise ParameterError("dt", dt, "a finite number > 0 [s]")
+        self.model, self.data, self.dt = model, model.createData(), float(dt)
+        self.s = settings or LuenbergerSettings()
+        n = model.nv
+        self.n = n
+        self.z = np.zeros(2 * n + N_ARM)
+        self.u = np.zeros(N_ARM)
+        self._tau = np.zeros(n)
+        self.t = 0.0
+        self.stats = EstimatorStats()
+
+    def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
+        """Start at ``x0`` at ``t0`` with torque ``u0``."""
+        self.z[:] = 0.0
+        self.z[: 2 * self.n] = x0
+        self.u[:] = 0.0 if u0 is None else u0
+        self.t = float(t0)
+        self.stats = EstimatorStats()
+
+    def apply(self, u: np.ndarray) -> None:
+        """The arm torques acting from now [N m]."""
+        self.u[:] = u
+
+    def predict(self) -> None:
+        """One step of the model under the applied torque."""
+        n, z = self.n, self.z
+        q, v = z[:n], z[n : 2 * n]
+        self._tau[:N_ARM] = self.u + z[2 * n :]
+        a = pin.aba(self.model, self.data, q, v, self._tau)
+        v += self.dt * a
+        q += self.dt * v
+        self.t += self.dt
+
+    def _correct(self, y: np.ndarray, rows: slice, arm: bool) -> None:
+        n, s, z = self.n, self.s, self.z
+        e = y - z[rows]
+        z[rows] += s.position_gain * e
+        z[n + rows.start : n + rows.stop] += s.velocity_gain * e  # per reading, as the lab's
+        if arm and s.integral_gain:
+            z[2 * n :] += s.integral_gain * e
+
+    def update_joints(self, q_arm: np.ndarray) -> bool:
+        """Correct with the arm's encoder reading."""
+        self._correct(np.asarray(q_arm, dtype=float), slice(0, N_ARM), True)
+        self.stats.joint_updates += 1
+        return True
+
+    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:
+        """Correct with a frame's hinge angles when it arrives (its age is not used)."""
+        self._correct(np.asarray(hinges, dtype=float), slice(N_ARM, self.n), False)
+        self.stats.frame_updates += 1
+        return True
+
+    @property
+    def state(self) -> np.ndarray:
+        """The estimated ``(q, v)``."""
+        return self.z[: 2 * self.n]
+
+    @property
+    def disturbance(self) -> np.ndarray:
+        """The estimated arm torque offset [N m]."""
+        return self.z[2 * self.n :]
