@@ -35,6 +35,10 @@ class Metrics:
         plan_angle_deg: PMPC: mean tilt of the offline plan over the same window as
             ``angle_error_deg`` (a path's tilt is part of its motion: compare the two), NaN
             for plain MPC [deg].
+        estimator_angle_rms_deg: RMS error of the estimated hinge angles against the truth
+            over the run [deg] (NaN without an estimator).
+        estimator_rate_rms_deg_s: RMS error of the estimated hinge rates [deg/s].
+        estimator_step_median_ms: Median wall time of the estimator's work per step [ms].
         angle_barrier_active: PMPC: share of the online solutions' running nodes where the
             clipped angle barrier is active, i.e. the tilt beyond beta x the plan's (NaN for
             plain MPC) [-].
@@ -57,6 +61,9 @@ class Metrics:
     run_position_error_m: float = math.nan
     plan_angle_deg: float = math.nan
     angle_barrier_active: float = math.nan
+    estimator_angle_rms_deg: float = math.nan
+    estimator_rate_rms_deg_s: float = math.nan
+    estimator_step_median_ms: float = math.nan
 
 
 def tracking_errors(tip: np.ndarray, target: np.ndarray, angle_deg: np.ndarray, kind: str,
@@ -133,3 +140,16 @@ def window_mean(values: np.ndarray, steps: int, kind: str) -> float:
         return math.nan
     start = max(0, v.size - SETPOINT_WINDOW) if kind == "setpoint" else 0
     return float(v[start:].mean())
+
+
+def estimator_metrics(q: np.ndarray, v: np.ndarray, estimate: np.ndarray | None,
+                      times: tuple[float, ...]) -> dict[str, float]:  # fmt: skip
+    """The estimator's hinge angle and rate errors against the truth, and its cost."""
+    if estimate is None or estimate.shape[0] == 0:
+        return {}
+    nq = q.shape[1]
+    angle = estimate[:, nq - 2 : nq] - q[:, nq - 2 :]
+    rate = estimate[:, -2:] - v[:, -2:]
+    return {"estimator_angle_rms_deg": float(np.degrees(np.sqrt(np.mean(angle**2)))),
+            "estimator_rate_rms_deg_s": float(np.degrees(np.sqrt(np.mean(rate**2)))),
+            "estimator_step_median_ms": 1e3 * float(np.median(times)) if times else math.nan}

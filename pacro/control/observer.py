@@ -9,6 +9,7 @@ markers at their own rate and latency (:mod:`pacro.control.mocap`), fused by
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import replace
 
 import numpy as np
@@ -65,25 +66,34 @@ class EstimatedSensing:
                 joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
                 pendulum_noise=frame_angle_noise(sensing, pole)), dt)  # fmt: skip
         self._out = np.zeros(2 * nq)
+        self.times: list[float] = []
 
     def reset(self, x0: np.ndarray, u0: np.ndarray) -> None:
         """Start at the known initial state (at rest), torque ``u0`` acting."""
+        self.times: list[float] = []
         self.encoders.reset(x0)
         self.mocap.reset()
         self.filter.reset(x0, 0.0, u0)
 
     def measure(self, x: np.ndarray, k: int, pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
-        """The estimated state at step ``k`` from this step's readings (array reused)."""
+        """The estimated state at step ``k`` from this step's readings (array reused).
+
+        The wall time of the estimator's work (not the simulated sensors') is appended to
+        :attr:`times`.
+        """
         t = k * self.dt
         q_arm = self.encoders.measure(x, k)[:N_ARM]
         f = self.filter
+        self.mocap.observe(t, pivot, tip, q_arm)
+        frames = self.mocap.deliver(t)
+        start = time.perf_counter()
         if k:
             f.predict()
             f.update_joints(q_arm)
-        self.mocap.observe(t, pivot, tip, q_arm)
-        for taken, hinges in self.mocap.deliver(t):
+        for taken, hinges in frames:
             f.update_frame(hinges, taken)
         self._out[:] = f.state
+        self.times.append(time.perf_counter() - start)
         return self._out
 
     def applied(self, u: np.ndarray) -> None:

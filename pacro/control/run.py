@@ -18,6 +18,7 @@ from .lqr import LqrController
 from .metrics import (
     Metrics,
     barrier_share,
+    estimator_metrics,
     solve_metrics,
     torque_metrics,
     tracking_errors,
@@ -369,7 +370,9 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
                       plan_angle_deg=window_mean(plan.angle_deg, record.t.size, task.kind)
                       if plan else math.nan,
                       angle_barrier_active=barrier_share(controller.stats.barrier_active,
-                                                         config.mpc.horizon))  # fmt: skip
+                                                         config.mpc.horizon),
+                      **estimator_metrics(record.q, record.v, record.estimate,
+                                          record.estimator_times))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

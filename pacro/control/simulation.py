@@ -48,6 +48,9 @@ class SimulationRecord:
         reason: Why it stopped early ("" if it completed).
         tau_applied: Torques MuJoCo applied (after delay, scale and bias) [N m].
         push_force: External force of the pushes at each step, world frame [N].
+        estimate: The state the controller read at each step when an estimator ran (q, v),
+            else ``None``.
+        estimator_times: Wall time of the estimator's work at each step [s] (empty without).
     """
 
     t: np.ndarray
@@ -62,6 +65,8 @@ class SimulationRecord:
     reason: str
     tau_applied: np.ndarray | None = None
     push_force: np.ndarray | None = None
+    estimate: np.ndarray | None = None
+    estimator_times: tuple[float, ...] = ()
 
 
 def _log_warning(message: str) -> None:
@@ -152,6 +157,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     exact_actuation = actuator.exact and not actuator.delay
     pushes = _push_schedule(mj_model, disturbances.pushes, steps)
     tau_applied = np.zeros((steps, nu))
+    estimate = np.zeros((steps, nq + nv)) if observer is not None else None
     push_force = np.zeros((steps, 3))
     x0 = np.concatenate([data.qpos, data.qvel])
     if sensor is not None:
@@ -176,6 +182,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
             # the kinematics of the previous step's positions.
             mujoco.mj_kinematics(mj_model, data)
             seen = observer.measure(x, k, data.site_xpos[pivot_site], data.site_xpos[tip_site])
+            estimate[k] = seen
         else:
             seen = x if sensor is None else sensor.measure(x, k)
         u = controller.step(seen, float(t[k]))
@@ -204,4 +211,5 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     return SimulationRecord(t[sl], q[sl], v[sl], tau[sl], tip[sl], pivot[sl],
                             targets[:steps][sl].copy(), pendulum_angle_deg(pivot[sl], tip[sl])
                             if n else np.zeros(0), fell, reason, tau_applied[sl],
-                            push_force[sl])  # fmt: skip
+                            push_force[sl], None if estimate is None else estimate[sl],
+                            tuple(observer.times) if observer is not None else ())  # fmt: skip
