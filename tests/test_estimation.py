@@ -138,3 +138,18 @@ def test_it_tracks_mujocos_pendulum_and_learns_a_torque_bias():
     assert rms_angle < 0.8 * frame_noise  # better than a single frame
     np.testing.assert_allclose(f.disturbance, bias, atol=0.15)
     assert f.stats.rejected == 0 and f.stats.frame_updates > 300
+
+
+def test_computation_delay_forecasts_the_state_its_torques_act_on():
+    from pacro.control import MpcSettings, run
+
+    task = SetpointTask("x", 0.1, -1)
+    base = run(task, RunConfig(duration=1.0))
+    same = run(task, RunConfig(duration=1.0, mpc=MpcSettings(compute_delay=0)))
+    np.testing.assert_array_equal(same.record.tau, base.record.tau)
+    late = run(task, RunConfig(duration=1.0, mpc=MpcSettings(compute_delay=10)))  # 20 ms
+    assert late.outcome == "balanced" and not np.array_equal(late.record.tau, base.record.tau)
+    assert late.metrics.position_error_m == pytest.approx(base.metrics.position_error_m,
+                                                          rel=0.05)  # fmt: skip
+    with pytest.raises(ParameterError, match="compute_delay"):
+        MpcSettings(horizon=5, factor=2, compute_delay=9)

@@ -42,7 +42,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--compute-delay", type=click.IntRange(min=0), default=0,
                      show_default=True,
                      help="Steps (2 ms) from the state a solve starts from to when its torques "
-                          "act; meanwhile the previous solution acts (at most --factor)."),
+                          "act; meanwhile the previous solution acts (at most (H - 1) x f)."),
         click.option("--rig", type=click.Choice(RIG_PRESETS), default=None,
                      help="A real setup's sensing, friction and delays (lab: the lab's WAM); "
                           "options given beside it win."),

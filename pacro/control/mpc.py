@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import crocoddyl
@@ -127,9 +128,12 @@ class MpcController:
         self._delay = settings.compute_delay
         if self._delay:
             nx, ndx = factory.state.nx, factory.state.ndx
-            self._policies = [_Policy(f, self.nu, nx, ndx) for _ in range(2)]
-            self._active, self._pending_at = 0, -1
-            self._active_start = 0
+            nodes = self._delay // f + 2  # the steps until the next solution acts, and one
+            # Solutions in flight: one solve every f steps, each acting `delay` steps later.
+            slots = self._delay // f + 2
+            self._policies = [_Policy(f, nodes, self.nu, nx, ndx) for _ in range(slots)]
+            self._pending: deque[tuple[int, int]] = deque()  # (slot, step it acts from)
+            self._active, self._active_start = 0, 0
             self._model, self._data = factory.model, factory.model.createData()
             self._tau = np.zeros(factory.model.nv)
             self._xf = np.zeros(nx)
@@ -184,18 +188,21 @@ class MpcController:
             np.add(nominal, x, out=nominal)
         return done
 
-    def _forecast(self, x: np.ndarray, start: int) -> np.ndarray:
-        """The state ``delay`` steps ahead under the active policy from its index ``start``.
+    def _forecast(self, x: np.ndarray, step: int) -> np.ndarray:
+        """The state ``delay`` steps after ``step`` under the policies that will act then.
 
-        That is where the next solution's torques will act (the planner's model, MuJoCo's
-        Euler).
+        That is where the next solution's torques will act: the acting policy, then each
+        solution in flight from the step it acts (the planner's model, MuJoCo's Euler).
         """
-        policy, dt = self._policies[self._active], self.settings.sim_dt
-        xf, nq = self._xf, self._model.nq
+        dt, xf, nq = self.settings.sim_dt, self._xf, self._model.nq
         xf[:] = x
+        slot, start = self._active, self._active_start
+        pending = list(self._pending)
         for i in range(self._delay):
-            self._tau[:N_ARM] = np.clip(policy.torque(xf, start + i, self._feedback),
-                                        -self._limits, self._limits)  # fmt: skip
+            while pending and pending[0][1] <= step + i:
+                slot, start = pending.pop(0)
+            u = self._policies[slot].torque(xf, step + i - start, self._feedback)
+            self._tau[:N_ARM] = np.clip(u, -self._limits, self._limits)
             a = pin.aba(self._model, self._data, xf[:nq], xf[nq:], self._tau)
             xf[nq:] += dt * a
             xf[:nq] += dt * xf[nq:]
@@ -210,22 +217,25 @@ class MpcController:
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,
                     False)  # fmt: skip
         if self._delay:
-            self._active, self._pending_at, self._active_start = 0, -1, 0
+            self._pending.clear()
+            self._active, self._active_start = 0, 0
             self._policies[0].load(self.solver, x0, self.settings.factor)
 
     def _step_delayed(self, x: np.ndarray, t: float) -> np.ndarray:
         """:meth:`step` with a computation delay."""
         f, s = self.settings.factor, self._step
-        if s == self._pending_at:  # the solution started `delay` steps ago acts from now
-            self._active, self._active_start, self._pending_at = 1 - self._active, s, -1
+        while self._pending and self._pending[0][1] <= s:  # a solution acts from now
+            self._active, self._active_start = self._pending.popleft()
         if s % f == 0:
             start = time.perf_counter()
             sim_step = min(int(round(t / self.settings.sim_dt)) + self._delay,
                            self._last_solve_step)  # fmt: skip
-            x_act = self._forecast(x, s - self._active_start)
+            x_act = self._forecast(x, s)
             done = self._solve(x_act, sim_step, self._iterations, True)
-            self._policies[1 - self._active].load(self.solver, x_act, f)
-            self._pending_at = s + self._delay
+            busy = {self._active, *(slot for slot, _ in self._pending)}
+            slot = next(i for i in range(len(self._policies)) if i not in busy)
+            self._policies[slot].load(self.solver, x_act, f)
+            self._pending.append((slot, s + self._delay))
             self.stats.times.append(time.perf_counter() - start)
             self.stats.iterations.append(done)
             self.stats.costs.append(float(self.solver.cost))
@@ -267,33 +277,34 @@ class MpcController:
 
 
 class _Policy:
-    """A solution's first two nodes as a policy over up to ``2 f`` steps (built once).
+    """A solution's first nodes as a policy over its first ``nodes x f`` steps (built once).
 
-    Step ``i`` of the policy applies node ``n = i // f``'s torque, with its feedback gains
-    about the nominal state interpolated between that node's state and the next.
+    Step ``i`` applies node ``n = i // f``'s torque, with its feedback gains about the nominal
+    state interpolated between that node's state and the next.
     """
 
-    def __init__(self, f: int, nu: int, nx: int, ndx: int) -> None:
-        self.f = f
-        self.u = np.zeros((2, nu))
-        self.K = np.zeros((2, nu, ndx))
-        self.nominal = np.zeros((2 * f + 1, nx))
+    def __init__(self, f: int, nodes: int, nu: int, nx: int, ndx: int) -> None:
+        self.f, self.nodes = f, nodes
+        self.u = np.zeros((nodes, nu))
+        self.K = np.zeros((nodes, nu, ndx))
+        self.nominal = np.zeros((nodes * f + 1, nx))
         self._w = (np.arange(f + 1) / f)[:, None]
 
     def load(self, solver, x0: np.ndarray, f: int) -> None:
         """Take the solver's solution that starts at ``x0``."""
         xs, us, K = solver.xs, solver.us, solver.K
-        n = min(2, len(us))
-        for i in range(2):
-            self.u[i] = us[min(i, n - 1)]
-            self.K[i] = K[min(i, n - 1)]
-        x1, x2 = xs[1], xs[min(2, len(xs) - 1)]
-        self.nominal[: f + 1] = x0 + self._w * (x1 - x0)
-        self.nominal[f:] = x1 + self._w * (x2 - x1)
+        last = len(us) - 1
+        prev = x0
+        for i in range(self.nodes):
+            n = min(i, last)
+            self.u[i], self.K[i] = us[n], K[n]
+            nxt = xs[min(i + 1, len(xs) - 1)]
+            self.nominal[i * f : (i + 1) * f + 1] = prev + self._w * (nxt - prev)
+            prev = nxt
 
     def torque(self, x: np.ndarray, i: int, feedback: bool) -> np.ndarray:
         """The torque of step ``i`` at state ``x`` (arm joints)."""
-        i = min(i, 2 * self.f - 1)
+        i = min(i, self.nodes * self.f - 1)
         n = i // self.f
         if not feedback:
             return self.u[n, :N_ARM]

@@ -31,9 +31,11 @@ headline run cut its median online solve by about 15 % where the second core is 
 (``benchmarks/results/node_costs.md``); the nodes are too small for more to pay."""
 
 
-def _check_delay(delay: object, factor: int) -> None:
-    if not (isinstance(delay, int) and not isinstance(delay, bool) and 0 <= delay <= factor):
-        raise ParameterError("compute_delay", delay, f"an integer in [0, factor = {factor}]")
+def _check_delay(delay: object, factor: int, horizon: int) -> None:
+    top = (horizon - 1) * factor
+    if not (isinstance(delay, int) and not isinstance(delay, bool) and 0 <= delay <= top):
+        raise ParameterError("compute_delay", delay,
+                             f"an integer in [0, (H - 1) x f = {top}] [steps]")  # fmt: skip
 
 
 def available_threads() -> int:
@@ -82,7 +84,7 @@ class MpcSettings:
         angle_margin: PMPC: added to the bound [rad].
         pmpc_formulation: PMPC's tilt costs, one of :data:`PMPC_FORMULATIONS`.
         compute_delay: Simulation steps between the state a solve starts from and the instant
-            its torques act (the solve's own time on the rig; 0: none; at most ``factor``).
+            its torques act (the solve's own time on the rig; 0: none; at most (H - 1) f).
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
         threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
@@ -120,7 +122,7 @@ class MpcSettings:
             raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         for name in ("horizon", "factor", "warmup_iterations"):
             _positive_int(name, getattr(self, name))
-        _check_delay(self.compute_delay, self.factor)
+        _check_delay(self.compute_delay, self.factor, self.horizon)
         _positive_int("max_iterations", self.max_iterations, allow_none=True)
         _positive_int("tail_factor", self.tail_factor, allow_none=True)
         _positive_int("threads", self.threads, allow_none=True)
@@ -240,11 +242,11 @@ class ControllerSettings:
     compute_delay: int = 0
 
     def __post_init__(self) -> None:
-        _check_delay(self.compute_delay, self.factor)
         _positive_int("horizon", self.horizon)
         if self.pmpc_formulation not in PMPC_FORMULATIONS:
             raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         _positive_int("factor", self.factor)
+        _check_delay(self.compute_delay, self.factor, self.horizon)
         _positive_int("tail_factor", self.tail_factor)
         if not (isinstance(self.tail_nodes, int) and 0 <= self.tail_nodes < self.horizon):
             raise ParameterError("tail_nodes", self.tail_nodes, f"in [0, {self.horizon - 1}]")

@@ -153,6 +153,10 @@ class RunSpec:
         pendulum_rate_hz: Pendulum measured at this rate [Hz] (``None``: every step).
         pendulum_latency_s: Age of the pendulum measurement [s].
         delay_steps: Torques applied this many simulation steps late.
+        markers: Motion capture of the pole with this many markers (``None``: none).
+        marker_noise: Marker noise scale [m].
+        estimator: ``ekf``, ``luenberger``, ``none`` (``None``: ``ekf`` with markers).
+        compute_delay: Steps from a solve's start state to when its torques act.
         push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
         push_axis: Its world direction.
         push_time: When [s].
@@ -183,6 +187,10 @@ class RunSpec:
     pendulum_rate_hz: float | None = None  # [Hz]
     pendulum_latency_s: float = 0.0  # [s]
     delay_steps: int = 0
+    markers: int | None = None
+    marker_noise: float = 0.0  # [m]
+    estimator: str | None = None
+    compute_delay: int = 0
     push_impulse: float = 0.0  # [N s]
     push_axis: str = "x"
     push_time: float = 1.0  # [s]
@@ -252,7 +260,8 @@ class RunSpec:
         """Receding-horizon settings, exactly as ``pacro run-*`` builds them."""
         return MpcSettings(horizon=self.horizon, factor=self.factor, strategy=self.strategy,
                            angle_beta=self.beta,
-                           pmpc_formulation=self.pmpc_formulation)  # fmt: skip
+                           pmpc_formulation=self.pmpc_formulation,
+                           compute_delay=self.compute_delay)  # fmt: skip
 
     def run_config(self) -> RunConfig:
         """The run settings, exactly as ``pacro run-*`` builds them from the same options."""
@@ -266,14 +275,17 @@ class RunSpec:
                          sensing=SensingSettings(joint_noise=self.joint_noise,
                                                  pendulum_rate_hz=self.pendulum_rate_hz,
                                                  pendulum_latency_s=self.pendulum_latency_s,
-                                                 seed=self.noise_seed),
+                                                 seed=self.noise_seed, markers=self.markers,
+                                                 marker_noise=self.marker_noise,
+                                                 estimator=self.estimator),
                          disturbances=Disturbances(self.delay_steps, pushes))  # fmt: skip
 
 
 _LATER_FIELDS = {
     "plant_pendulum_mass": None, "plant_pendulum_length": None, "plant_friction": None,
     "joint_noise": 0.0, "noise_seed": 0, "pmpc_formulation": "pacro", "pendulum_rate_hz": None,
-    "pendulum_latency_s": 0.0, "delay_steps": 0,
+    "pendulum_latency_s": 0.0, "delay_steps": 0, "markers": None, "marker_noise": 0.0,
+    "estimator": None, "compute_delay": 0,
     "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0,
 }  # fmt: skip
 
