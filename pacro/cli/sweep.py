@@ -292,6 +292,29 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
     _run(specs, o)
 
 
+@sweep.command("rig")
+@click.option("--seeds", type=click.IntRange(min=1), default=3, show_default=True,
+              help="Noise seeds of the latency and delay scans.")
+@click.option("--controller", "controllers", default="mpc,pmpc,lqr", show_default=True,
+              help="List of mpc, pmpc, lqr.")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Results folder (a rerun resumes it).")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Local processes, one run each, pinned [default: cores].")
+@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
+@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
+@click.option("--allow-mixed", is_flag=True,
+              help="Add records to a folder that holds records of another code version.")
+@click.option("--save-runs", is_flag=True, help="Also keep each run's folder (runs/KEY).")
+@click.option("--progress/--no-progress", default=True, show_default=True)
+@_handle_errors
+def sweep_rig(seeds: int, controllers: str, **o: Any) -> None:
+    """The lab rig's conditions: latency and computation delay scans, experiment 1 at H 20 f 4."""
+    from ..experiments.rig import RIG_CONTROLLERS, rig_grid
+
+    _run(rig_grid(seeds, _choices(controllers, "--controller", RIG_CONTROLLERS)), o)
+
+
 @sweep.command("robustness")
 @click.option("--strategy", "strategies", default="fast", show_default=True,
               help="List of fast, baseline.")
