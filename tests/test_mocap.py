@@ -35,22 +35,24 @@ def test_hinge_angles_invert_the_hinges(a, b):
     assert hinge_angles(rx @ ry @ np.array([0.0, 0.0, 1.0])) == pytest.approx((a, b), abs=1e-9)
 
 
-def _sites(model, q):
+def _markers(model, q, n=4):
     data = model.createData()
     pin.framesForwardKinematics(model, data, q)
     j = model.getJointId("pendulum_x")
-    return data.oMi[j].translation.copy(), data.oMf[model.getFrameId("pendulum_tip")].translation
+    pivot = data.oMi[j].translation.copy()
+    tip = data.oMf[model.getFrameId("pendulum_tip")].translation
+    return pivot + np.linspace(0.4, 1.0, n)[:, None] * (tip - pivot)
 
 
 def test_frames_are_taken_at_their_own_times_and_arrive_late(model):
     q = np.array(get_configuration("rotated").q, dtype=float)
     q[4:] = (0.05, -0.03)
-    pivot, tip = _sites(model, q)
+    markers = _markers(model, q)
     mc = MotionCapture(MocapSettings(rate_hz=120.0, latency_s=0.008), model, 0.002)
     frames = []
     for k in range(60):  # 0.12 s of a still pole
         t = k * 0.002
-        mc.observe(t, pivot, tip, q[:4])
+        mc.observe(t, markers, q[:4])
         frames += [(t, taken, h) for taken, h in mc.deliver(t)]
     taken = np.array([f[1] for f in frames])
     np.testing.assert_allclose(taken, np.arange(len(taken)) / 120.0, atol=1e-12)  # not rounded
@@ -61,11 +63,11 @@ def test_frames_are_taken_at_their_own_times_and_arrive_late(model):
 
 def test_dropout_skips_frames_with_fewer_than_two_markers(model):
     q = np.array(get_configuration("rotated").q, dtype=float)
-    pivot, tip = _sites(model, q)
+    markers = _markers(model, q, 2)
     mc = MotionCapture(MocapSettings(rate_hz=500.0, markers=2, dropout=0.5, seed=3), model,
                        0.002)  # fmt: skip
     for k in range(500):
-        mc.observe(k * 0.002, pivot, tip, q[:4])
+        mc.observe(k * 0.002, markers, q[:4])
     # both of 2 markers visible with probability 0.25
     assert 0.6 < mc.frames_skipped / mc.frames_taken < 0.9
 
@@ -95,3 +97,21 @@ def test_the_rig_grid_sets_every_preset_value_explicitly():
     hold = next(s for s in grid if s.task == "setpoint" and s.distance == 0.0)
     sensing = hold.run_config().sensing
     assert sensing.markers == 4 and sensing.resolved_estimator == "ekf"
+
+
+def test_markers_are_sites_of_the_generated_models():
+    import mujoco
+
+    from pacro.models import ModelOptions, load_mujoco, preset_params
+
+    params = ModelOptions(markers=4).apply(preset_params("default", "rotated"))
+    m = load_mujoco(params)
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    pivot, tip = d.site("pendulum_base").xpos, d.site("pendulum_tip").xpos
+    for i, f in enumerate(np.linspace(0.4, 1.0, 4)):
+        np.testing.assert_allclose(d.site(f"marker_{i}").xpos, pivot + f * (tip - pivot),
+                                   atol=1e-12)  # fmt: skip
+    pm = load_pinocchio(params)
+    assert all(pm.existFrame(f"marker_{i}") for i in range(4))
+    assert load_mujoco(preset_params("default", "rotated")).nsite == 3  # none unless asked

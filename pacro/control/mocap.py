@@ -1,6 +1,7 @@
 """Motion capture of the pole as the rig has it: markers, frames at their own times, late.
 
-Markers sit on the pole at fractions of its length from the pivot. A frame is taken at
+Markers are sites on the pendulum at fractions of its length from the pivot
+(``WamParams.markers``). A frame is taken at
 ``k / rate`` exactly (120 Hz is 120 Hz, not rounded to the 2 ms loop): the markers' true
 positions then are interpolated between the two loop steps around it. Each marker gets noise
 (the lab's law: a random direction times a magnitude uniform in [0, S]; or Gaussian, S per
@@ -111,7 +112,7 @@ def hinge_angles(direction_local: np.ndarray) -> tuple[float, float]:
 class MotionCapture:
     """Frames of the pole's markers from the simulation's truth (built once).
 
-    Call :meth:`observe` at every loop step with the true pivot and tip positions and the arm's
+    Call :meth:`observe` at every loop step with the marker sites' true positions and the arm's
     joint reading; :meth:`deliver` returns the frames due by then as ``(time taken [s], hinge
     angles [rad])``.
 
@@ -138,26 +139,28 @@ class MotionCapture:
         self._queue.clear()
         self.frames_taken = self.frames_skipped = 0
 
-    def observe(self, t: float, pivot: np.ndarray, tip: np.ndarray, q_arm: np.ndarray) -> None:
-        """The truth at loop time ``t``: take every frame due in the step that ended now."""
+    def observe(self, t: float, markers: np.ndarray, q_arm: np.ndarray) -> None:
+        """Take every frame due in the step that ended at loop time ``t``.
+
+        ``markers`` are the marker sites' true positions (N x 3), ``q_arm`` the arm's reading.
+        """
         period = 1.0 / self.s.rate_hz
         while self._next * period <= t + 1e-12:
             taken = self._next * period
             if self._prev is None or taken >= t - 1e-12:
-                p0, p1, qa = pivot, tip, q_arm
+                points, qa = markers, q_arm
             else:  # between the previous step and now: the truth and the arm's reading then
-                t0, pv0, tp0, qa0 = self._prev
+                t0, m0, qa0 = self._prev
                 w = (taken - t0) / (t - t0)
-                p0, p1 = pv0 + w * (pivot - pv0), tp0 + w * (tip - tp0)
-                qa = qa0 + w * (q_arm - qa0)
-            hinges = self._frame(p0, p1, qa)
+                points, qa = m0 + w * (markers - m0), qa0 + w * (q_arm - qa0)
+            hinges = self._frame(points, qa)
             self.frames_taken += 1
             if hinges is None:
                 self.frames_skipped += 1
             else:
                 self._queue.append((taken + self.s.latency_s, taken, hinges))
             self._next += 1
-        self._prev = (t, pivot.copy(), tip.copy(), np.array(q_arm, dtype=float))
+        self._prev = (t, np.array(markers, dtype=float), np.array(q_arm, dtype=float))
 
     def deliver(self, t: float) -> list[tuple[float, np.ndarray]]:
         """The frames delivered by time ``t``, oldest first."""
@@ -167,9 +170,8 @@ class MotionCapture:
             out.append((taken, hinges))
         return out
 
-    def _frame(self, pivot: np.ndarray, tip: np.ndarray, q_arm: np.ndarray):
+    def _frame(self, points: np.ndarray, q_arm: np.ndarray):
         s, f = self.s, self._fractions
-        points = pivot + f[:, None] * (tip - pivot)
         if s.noise_m > 0:
             if s.noise_law == "gaussian":
                 points = points + self._rng.normal(0.0, s.noise_m, points.shape)

@@ -75,7 +75,7 @@ class EstimatedSensing:
         self.mocap.reset()
         self.filter.reset(x0, 0.0, u0)
 
-    def measure(self, x: np.ndarray, k: int, pivot: np.ndarray, tip: np.ndarray) -> np.ndarray:
+    def measure(self, x: np.ndarray, k: int, markers: np.ndarray) -> np.ndarray:
         """The estimated state at step ``k`` from this step's readings (array reused).
 
         The wall time of the estimator's work (not the simulated sensors') is appended to
@@ -84,7 +84,7 @@ class EstimatedSensing:
         t = k * self.dt
         q_arm = self.encoders.measure(x, k)[:N_ARM]
         f = self.filter
-        self.mocap.observe(t, pivot, tip, q_arm)
+        self.mocap.observe(t, markers, q_arm)
         frames = self.mocap.deliver(t)
         start = time.perf_counter()
         if k:

@@ -14,6 +14,7 @@ from .._numbers import is_finite
 from .._provenance import provenance
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
+from ..models.options import marker_fractions
 from .lqr import LqrController
 from .metrics import (
     Metrics,
@@ -300,6 +301,10 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     conf = get_configuration(config.configuration)
     params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
     plant_params = params if config.plant.same_model else config.plant.apply(params)
+    if config.sensing.markers is not None or config.sensing.resolved_estimator != "none":
+        # The capture system's markers as sites of the plant's model.
+        plant_params = replace(plant_params,
+                               markers=marker_fractions(config.sensing.mocap().markers))
     pin_model, mj_model = load_pinocchio(params), load_mujoco(plant_params)
     sim_dt = float(mj_model.opt.timestep)
     if isinstance(config, RunConfig):

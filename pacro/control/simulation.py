@@ -152,6 +152,15 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     if estimated and pin_model is None:
         raise ParameterError("pin_model", None, "the planner's model (sensing estimates)")
     observer = EstimatedSensing(sensing, pin_model, nq, dt) if estimated else None
+    marker_sites = []
+    if observer is not None:
+        n = observer.mocap.s.markers
+        try:
+            marker_sites = [mj_model.site(f"marker_{i}").id for i in range(n)]
+        except KeyError as e:
+            raise ParameterError("mj_model", "no marker sites",
+                                 f"sites marker_0 .. marker_{n - 1} (ModelOptions.markers)"
+                                 ) from e  # fmt: skip
     sensor = None if sensing.exact or estimated else Sensor(sensing, nq, dt)
     actuator = Actuator(plant, disturbances.delay_steps, nu)
     exact_actuation = actuator.exact and not actuator.delay
@@ -181,7 +190,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
             # The markers see the pole where it is now: after mj_step the sites still hold
             # the kinematics of the previous step's positions.
             mujoco.mj_kinematics(mj_model, data)
-            seen = observer.measure(x, k, data.site_xpos[pivot_site], data.site_xpos[tip_site])
+            seen = observer.measure(x, k, data.site_xpos[marker_sites])
             estimate[k] = seen
         else:
             seen = x if sensor is None else sensor.measure(x, k)

@@ -4,11 +4,18 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
+import numpy as np
+
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
 
 FRICTIONS: tuple[str, ...] = ("none", "identified")
+
+
+def marker_fractions(n: int) -> tuple[float, ...]:
+    """``n`` marker positions evenly from 40 % to 100 % of the pendulum's length."""
+    return tuple(float(f) for f in np.linspace(0.4, 1.0, n))
 
 
 @dataclass(frozen=True)
@@ -22,6 +29,8 @@ class ModelOptions:
         torque_limits: Source of the J1..J4 torque limits (a key of ``TORQUE_LIMITS``).
         friction: ``"none"`` or ``"identified"`` (the lab's viscous and Coulomb friction).
         armature: Rotor inertia added on each arm joint [kg m^2].
+        markers: Motion-capture marker sites on the pendulum, evenly from 40 % to 100 % of
+            its length (``None``: the preset's, none).
     """
 
     pendulum_length: float | None = None  # [m]
@@ -30,8 +39,12 @@ class ModelOptions:
     torque_limits: str | None = None
     friction: str | None = None
     armature: float | None = None  # [kg m^2]
+    markers: int | None = None
 
     def __post_init__(self) -> None:
+        if self.markers is not None and not (isinstance(self.markers, int)
+                                             and self.markers >= 2):  # fmt: skip
+            raise ParameterError("markers", self.markers, "an integer >= 2")
         for name in ("pendulum_length", "pendulum_mass", "pendulum_radius"):
             value = getattr(self, name)
             if value is not None and not (is_finite(value) and value > 0):
@@ -61,6 +74,8 @@ class ModelOptions:
             params = replace(params, damping=(0.0,) * 4, friction=(0.0,) * 4)
         if self.armature is not None:
             params = replace(params, armature=(float(self.armature),) * 4)
+        if self.markers is not None:
+            params = replace(params, markers=marker_fractions(self.markers))
         return params
 
     def merged(self, other: ModelOptions) -> ModelOptions:

@@ -154,6 +154,8 @@ class WamParams:
         pole_length: Connection pole height [m] (massless).
         pendulum: The pendulum.
         preset: Name recorded in the model (``"default"`` or ``"report"``).
+        markers: Motion-capture markers on the pendulum, as fractions of its length from the
+            pivot: sites (MJCF) and frames (URDF) ``marker_0``, ``marker_1``, ... [-].
     """
 
     mount: str = "standard"
@@ -168,6 +170,7 @@ class WamParams:
     pole_length: float = 0.05  # [m]
     pendulum: PendulumParams = field(default_factory=PendulumParams)
     preset: str = "default"
+    markers: tuple[float, ...] = ()  # [-]
 
     def __post_init__(self) -> None:
         if self.mount not in MOUNTS:
@@ -183,6 +186,8 @@ class WamParams:
             value = getattr(self, name)
             if not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
+        if not all(is_finite(f) and 0 <= f <= 1 for f in self.markers):
+            raise ParameterError("markers", self.markers, "fractions in [0, 1]")
 
     @property
     def model_name(self) -> str:
@@ -278,5 +283,7 @@ def build_wam(params: WamParams | None = None) -> RobotDescription:
         Frame("ee", "plate"),
         Frame("pendulum_base", "pole", (0.0, 0.0, p.pole_length)),
         Frame("pendulum_tip", "pendulum", (0.0, 0.0, pend.length)),
+        *(Frame(f"marker_{i}", "pendulum", (0.0, 0.0, f * pend.length))
+          for i, f in enumerate(p.markers)),
     )
     return RobotDescription(p.model_name, "world", tuple(links), tuple(joints), frames)
