@@ -13,6 +13,24 @@ from ._errors import EXIT_FAILED, _handle_errors
 from ._run_options import plant_options, run_extras
 
 
+class _DelayType(click.ParamType):
+    name = "STEPS|measured"
+
+    def convert(self, value, param, ctx):  # noqa: D102
+        if value == "measured" or (isinstance(value, int) and value >= 0):
+            return value
+        try:
+            steps = int(value)
+        except (TypeError, ValueError):
+            steps = -1
+        if steps < 0:
+            self.fail(f"{value!r}: give steps >= 0 or 'measured'", param, ctx)
+        return steps
+
+
+_DELAY = _DelayType()
+
+
 def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the run commands."""
     from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
@@ -39,10 +57,10 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      default="pacro", show_default=True,
                      help="PMPC's tilt costs: pacro (upright cost, terminal pull, barrier) or "
                           "report (only the clipped barrier at beta x the plan's tilt)."),
-        click.option("--compute-delay", type=click.IntRange(min=0), default=0,
-                     show_default=True,
+        click.option("--compute-delay", type=_DELAY, default="0", show_default=True,
                      help="Steps (2 ms) from the state a solve starts from to when its torques "
-                          "act; meanwhile the previous solution acts (at most (H - 1) x f)."),
+                          "act, or 'measured' (each solve's own time); meanwhile the previous "
+                          "solution acts (at most (H - 1) x f)."),
         click.option("--rig", type=click.Choice(RIG_PRESETS), default=None,
                      help="A real setup's sensing, friction and delays (lab: the lab's WAM); "
                           "options given beside it win."),
@@ -104,7 +122,9 @@ def _request(o: dict[str, Any], settings=None):
     mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
                       max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"],
                       angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"],
-                      compute_delay=o["compute_delay"])
+                      compute_delay=0 if o["compute_delay"] == "measured"
+                      else int(o["compute_delay"]),
+                      measured_delay=o["compute_delay"] == "measured")
     return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
                         "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
                         **run_extras(o), **base}, controller=o["controller"], mpc=mpc)

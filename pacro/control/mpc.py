@@ -126,13 +126,20 @@ class MpcController:
         # Computation delay: the policy of a solve (its first two nodes' torques, gains and
         # nominal states) acts from `delay` steps after the state it started from.
         self._delay = settings.compute_delay
+        self._measured = settings.measured_delay
+        self._max_delay = (settings.horizon - 1) * f
+        if self._measured:
+            self._delay = max(1, self._delay)  # the first forecast's expectation
+        self._delay0 = self._delay
         if self._delay:
             nx, ndx = factory.state.nx, factory.state.ndx
-            nodes = self._delay // f + 2  # the steps until the next solution acts, and one
+            top = self._max_delay if self._measured else self._delay
+            nodes = top // f + 2  # the steps until the next solution acts, and one
             # Solutions in flight: one solve every f steps, each acting `delay` steps later.
-            slots = self._delay // f + 2
+            slots = top // f + 2
             self._policies = [_Policy(f, nodes, self.nu, nx, ndx) for _ in range(slots)]
-            self._pending: deque[tuple[int, int]] = deque()  # (slot, step it acts from)
+            # (slot, step it acts from, step its plan starts at)
+            self._pending: deque[tuple[int, int, int]] = deque()
             self._active, self._active_start = 0, 0
             self._model, self._data = factory.model, factory.model.createData()
             self._tau = np.zeros(factory.model.nv)
@@ -200,7 +207,7 @@ class MpcController:
         pending = list(self._pending)
         for i in range(self._delay):
             while pending and pending[0][1] <= step + i:
-                slot, start = pending.pop(0)
+                slot, _, start = pending.pop(0)
             u = self._policies[slot].torque(xf, step + i - start, self._feedback)
             self._tau[:N_ARM] = np.clip(u, -self._limits, self._limits)
             a = pin.aba(self._model, self._data, xf[:nq], xf[nq:], self._tau)
@@ -217,6 +224,7 @@ class MpcController:
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,
                     False)  # fmt: skip
         if self._delay:
+            self._delay = self._delay0
             self._pending.clear()
             self._active, self._active_start = 0, 0
             self._policies[0].load(self.solver, x0, self.settings.factor)
@@ -225,18 +233,25 @@ class MpcController:
         """:meth:`step` with a computation delay."""
         f, s = self.settings.factor, self._step
         while self._pending and self._pending[0][1] <= s:  # a solution acts from now
-            self._active, self._active_start = self._pending.popleft()
+            self._active, _, self._active_start = self._pending.popleft()
         if s % f == 0:
             start = time.perf_counter()
             sim_step = min(int(round(t / self.settings.sim_dt)) + self._delay,
                            self._last_solve_step)  # fmt: skip
             x_act = self._forecast(x, s)
             done = self._solve(x_act, sim_step, self._iterations, True)
-            busy = {self._active, *(slot for slot, _ in self._pending)}
+            busy = {self._active, *(p[0] for p in self._pending)}
             slot = next(i for i in range(len(self._policies)) if i not in busy)
             self._policies[slot].load(self.solver, x_act, f)
-            self._pending.append((slot, s + self._delay))
-            self.stats.times.append(time.perf_counter() - start)
+            elapsed = time.perf_counter() - start
+            if self._measured:  # it acts once computed, on the step its plan starts from
+                late = min(self._max_delay,
+                           max(self._delay, math.ceil(elapsed / self.settings.sim_dt)))
+                self._pending.append((slot, s + late, s + self._delay))
+                self._delay = min(late, self._max_delay)  # the next forecast's expectation
+            else:
+                self._pending.append((slot, s + self._delay, s + self._delay))
+            self.stats.times.append(elapsed)
             self.stats.iterations.append(done)
             self.stats.costs.append(float(self.solver.cost))
             if self._barrier_data:

@@ -85,6 +85,8 @@ class MpcSettings:
         pmpc_formulation: PMPC's tilt costs, one of :data:`PMPC_FORMULATIONS`.
         compute_delay: Simulation steps between the state a solve starts from and the instant
             its torques act (the solve's own time on the rig; 0: none; at most (H - 1) f).
+        measured_delay: The delay is each solve's own wall time, rounded up to steps (not
+            deterministic); ``compute_delay`` is the first solve's expectation.
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
         threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
@@ -114,6 +116,7 @@ class MpcSettings:
     problem: ProblemSettings | None = None
     threads: int | None = None
     compute_delay: int = 0
+    measured_delay: bool = False
 
     def __post_init__(self) -> None:
         if self.strategy not in STRATEGIES:
@@ -226,6 +229,8 @@ class ControllerSettings:
             ``"pacro"``).
         compute_delay: Steps from the state a solve starts from to the instant its torques
             act; meanwhile the previous solution's torques and gains act.
+        measured_delay: Each solve's own wall time, rounded up, is its delay (the previous
+            one's is the next forecast's; ``compute_delay`` the first's).
     """
 
     horizon: int
@@ -240,6 +245,7 @@ class ControllerSettings:
     problem: ProblemSettings
     pmpc_formulation: str = "pacro"
     compute_delay: int = 0
+    measured_delay: bool = False
 
     def __post_init__(self) -> None:
         _positive_int("horizon", self.horizon)

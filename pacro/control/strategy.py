@@ -182,6 +182,7 @@ class _Common:
             problem=problem,
             pmpc_formulation=formulation,
             compute_delay=request.compute_delay,
+            measured_delay=request.measured_delay,
         )
         plan = plan_problem = None
         if controller in ("pmpc", "lqr"):  # LQR runs along the plan PMPC would follow
