@@ -120,8 +120,11 @@ class SensingSettings:
     def __post_init__(self) -> None:
         if self.estimator is not None and self.estimator not in ESTIMATORS:
             raise UnknownNameError("estimator", self.estimator, ESTIMATORS)
+        _finite("marker_noise", self.marker_noise, 0.0)
+        if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
+            raise ParameterError("marker_dropout", self.marker_dropout, "in [0, 1)")
         if self.markers is not None:
-            self.mocap()  # validated where defined
+            self.mocap()  # markers, noise law: validated where defined
         _finite("joint_noise", self.joint_noise, 0.0)
         _finite("encoder_resolution", self.encoder_resolution, 0.0)
         _finite("pendulum_latency_s", self.pendulum_latency_s, 0.0)
