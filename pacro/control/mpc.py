@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import math
 import time
+from collections import deque
 from dataclasses import dataclass, field
 
 import crocoddyl
 import numpy as np
+import pinocchio as pin
 
 from ..exceptions import ParameterError
 from .problem import N_ARM, ProblemFactory
@@ -121,6 +123,27 @@ class MpcController:
         self._feedback = settings.feedback
         self._reg_min = float(self.solver.reg_min)
         self._reg = self._reg_min
+        # Computation delay: the policy of a solve (its first two nodes' torques, gains and
+        # nominal states) acts from `delay` steps after the state it started from.
+        self._delay = settings.compute_delay
+        self._measured = settings.measured_delay
+        self._max_delay = (settings.horizon - 1) * f
+        if self._measured:
+            self._delay = max(1, self._delay)  # the first forecast's expectation
+        self._delay0 = self._delay
+        if self._delay:
+            nx, ndx = factory.state.nx, factory.state.ndx
+            top = self._max_delay if self._measured else self._delay
+            nodes = top // f + 2  # the steps until the next solution acts, and one
+            # Solutions in flight: one solve every f steps, each acting `delay` steps later.
+            slots = top // f + 2
+            self._policies = [_Policy(f, nodes, self.nu, nx, ndx) for _ in range(slots)]
+            # (slot, step it acts from, step its plan starts at)
+            self._pending: deque[tuple[int, int, int]] = deque()
+            self._active, self._active_start = 0, 0
+            self._model, self._data = factory.model, factory.model.createData()
+            self._tau = np.zeros(factory.model.nv)
+            self._xf = np.zeros(nx)
 
     # -- internals --------------------------------------------------------------------------
     def _set_references(self, sim_step: int) -> None:
@@ -172,6 +195,26 @@ class MpcController:
             np.add(nominal, x, out=nominal)
         return done
 
+    def _forecast(self, x: np.ndarray, step: int) -> np.ndarray:
+        """The state ``delay`` steps after ``step`` under the policies that will act then.
+
+        That is where the next solution's torques will act: the acting policy, then each
+        solution in flight from the step it acts (the planner's model, MuJoCo's Euler).
+        """
+        dt, xf, nq = self.settings.sim_dt, self._xf, self._model.nq
+        xf[:] = x
+        slot, start = self._active, self._active_start
+        pending = list(self._pending)
+        for i in range(self._delay):
+            while pending and pending[0][1] <= step + i:
+                slot, _, start = pending.pop(0)
+            u = self._policies[slot].torque(xf, step + i - start, self._feedback)
+            self._tau[:N_ARM] = np.clip(u, -self._limits, self._limits)
+            a = pin.aba(self._model, self._data, xf[:nq], xf[nq:], self._tau)
+            xf[nq:] += dt * a
+            xf[:nq] += dt * xf[nq:]
+        return xf
+
     # -- public API -------------------------------------------------------------------------
     def reset(self, x0: np.ndarray) -> None:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
@@ -180,6 +223,44 @@ class MpcController:
         self._u[:] = self.factory.u_ref[:N_ARM]
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,
                     False)  # fmt: skip
+        if self._delay:
+            self._delay = self._delay0
+            self._pending.clear()
+            self._active, self._active_start = 0, 0
+            self._policies[0].load(self.solver, x0, self.settings.factor)
+
+    def _step_delayed(self, x: np.ndarray, t: float) -> np.ndarray:
+        """:meth:`step` with a computation delay."""
+        f, s = self.settings.factor, self._step
+        while self._pending and self._pending[0][1] <= s:  # a solution acts from now
+            self._active, _, self._active_start = self._pending.popleft()
+        if s % f == 0:
+            start = time.perf_counter()
+            sim_step = min(int(round(t / self.settings.sim_dt)) + self._delay,
+                           self._last_solve_step)  # fmt: skip
+            x_act = self._forecast(x, s)
+            done = self._solve(x_act, sim_step, self._iterations, True)
+            busy = {self._active, *(p[0] for p in self._pending)}
+            slot = next(i for i in range(len(self._policies)) if i not in busy)
+            self._policies[slot].load(self.solver, x_act, f)
+            elapsed = time.perf_counter() - start
+            if self._measured:  # it acts once computed, on the step its plan starts from
+                late = min(self._max_delay,
+                           max(self._delay, math.ceil(elapsed / self.settings.sim_dt)))
+                self._pending.append((slot, s + late, s + self._delay))
+                self._delay = min(late, self._max_delay)  # the next forecast's expectation
+            else:
+                self._pending.append((slot, s + self._delay, s + self._delay))
+            self.stats.times.append(elapsed)
+            self.stats.iterations.append(done)
+            self.stats.costs.append(float(self.solver.cost))
+            if self._barrier_data:
+                self.stats.barrier_active.append(sum(d.cost > 0.0 for d in self._barrier_data))
+        policy = self._policies[self._active]
+        self._u[:] = policy.torque(x, s - self._active_start, self._feedback)
+        self._step += 1
+        np.clip(self._u, -self._limits, self._limits, out=self._u)
+        return self._u
 
     def step(self, x: np.ndarray, t: float) -> np.ndarray:
         """Arm torques for state ``x`` (q, v) at simulation time ``t`` [s].
@@ -187,6 +268,8 @@ class MpcController:
         Re-solves every ``factor`` calls (from the state given), holding the torque or applying
         the feedback gains in between. The returned array is reused by the next call.
         """
+        if self._delay:
+            return self._step_delayed(x, t)
         f = self.settings.factor
         j = self._step % f
         if j == 0:
@@ -206,3 +289,38 @@ class MpcController:
         self._step += 1
         np.clip(self._u, -self._limits, self._limits, out=self._u)
         return self._u
+
+
+class _Policy:
+    """A solution's first nodes as a policy over its first ``nodes x f`` steps (built once).
+
+    Step ``i`` applies node ``n = i // f``'s torque, with its feedback gains about the nominal
+    state interpolated between that node's state and the next.
+    """
+
+    def __init__(self, f: int, nodes: int, nu: int, nx: int, ndx: int) -> None:
+        self.f, self.nodes = f, nodes
+        self.u = np.zeros((nodes, nu))
+        self.K = np.zeros((nodes, nu, ndx))
+        self.nominal = np.zeros((nodes * f + 1, nx))
+        self._w = (np.arange(f + 1) / f)[:, None]
+
+    def load(self, solver, x0: np.ndarray, f: int) -> None:
+        """Take the solver's solution that starts at ``x0``."""
+        xs, us, K = solver.xs, solver.us, solver.K
+        last = len(us) - 1
+        prev = x0
+        for i in range(self.nodes):
+            n = min(i, last)
+            self.u[i], self.K[i] = us[n], K[n]
+            nxt = xs[min(i + 1, len(xs) - 1)]
+            self.nominal[i * f : (i + 1) * f + 1] = prev + self._w * (nxt - prev)
+            prev = nxt
+
+    def torque(self, x: np.ndarray, i: int, feedback: bool) -> np.ndarray:
+        """The torque of step ``i`` at state ``x`` (arm joints)."""
+        i = min(i, self.nodes * self.f - 1)
+        n = i // self.f
+        if not feedback:
+            return self.u[n, :N_ARM]
+        return (self.u[n] - self.K[n] @ (x - self.nominal[i]))[:N_ARM]

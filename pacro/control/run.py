@@ -14,9 +14,12 @@ from .._numbers import is_finite
 from .._provenance import provenance
 from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
+from ..models.options import marker_fractions
+from .lqr import LqrController
 from .metrics import (
     Metrics,
     barrier_share,
+    estimator_metrics,
     solve_metrics,
     torque_metrics,
     tracking_errors,
@@ -34,7 +37,7 @@ from .tasks import Task, task_name
 
 log = logging.getLogger(__name__)
 
-CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc")
+CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc", "lqr")
 
 
 @dataclass(frozen=True)
@@ -298,6 +301,10 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     conf = get_configuration(config.configuration)
     params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
     plant_params = params if config.plant.same_model else config.plant.apply(params)
+    if config.sensing.markers is not None or config.sensing.resolved_estimator != "none":
+        # The capture system's markers as sites of the plant's model.
+        plant_params = replace(plant_params,
+                               markers=marker_fractions(config.sensing.mocap().markers))
     pin_model, mj_model = load_pinocchio(params), load_mujoco(plant_params)
     sim_dt = float(mj_model.opt.timestep)
     if isinstance(config, RunConfig):
@@ -322,13 +329,16 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     target = task.build(factory.tip_position(x0), settings.duration, sim_dt)
     check_reach(pin_model, target.t, target.p)
     plan, reference, profile, states = None, target, None, None
-    if settings.controller == "pmpc":
+    if settings.controller in ("pmpc", "lqr"):
         plan_factory = ProblemFactory(pin_model, x0, limits, settings.preplan_problem)
         plan = preplan(plan_factory, target, settings.preplan)
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
         reference, profile, states = plan.tip, plan.rotation, plan.states
-    controller = MpcController(factory, reference, mpc, angle_profile=profile,
-                               state_plan=states)  # fmt: skip
+    if settings.controller == "lqr":
+        controller = LqrController(plan, settings.preplan.node_dt, limits)
+    else:
+        controller = MpcController(factory, reference, mpc, angle_profile=profile,
+                                   state_plan=states)  # fmt: skip
     return PreparedRun(settings, params, plant_params, pin_model, mj_model, q0, target,
                        controller, plan)  # fmt: skip
 
@@ -353,7 +363,8 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     sim_dt = config.mpc.sim_dt
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg,
-                      config.plant, config.sensing, config.disturbances)  # fmt: skip
+                      config.plant, config.sensing, config.disturbances,
+                      p.pin_model)  # fmt: skip
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
@@ -364,7 +375,9 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
                       plan_angle_deg=window_mean(plan.angle_deg, record.t.size, task.kind)
                       if plan else math.nan,
                       angle_barrier_active=barrier_share(controller.stats.barrier_active,
-                                                         config.mpc.horizon))  # fmt: skip
+                                                         config.mpc.horizon),
+                      **estimator_metrics(record.q, record.v, record.estimate,
+                                          record.estimator_times))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

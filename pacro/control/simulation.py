@@ -11,6 +11,7 @@ import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
+from .observer import EstimatedSensing
 from .plant import Actuator, Disturbances, PlantSettings, Push, SensingSettings, Sensor
 
 log = logging.getLogger(__name__)
@@ -47,6 +48,9 @@ class SimulationRecord:
         reason: Why it stopped early ("" if it completed).
         tau_applied: Torques MuJoCo applied (after delay, scale and bias) [N m].
         push_force: External force of the pushes at each step, world frame [N].
+        estimate: The state the controller read at each step when an estimator ran (q, v),
+            else ``None``.
+        estimator_times: Wall time of the estimator's work at each step [s] (empty without).
     """
 
     t: np.ndarray
@@ -61,6 +65,8 @@ class SimulationRecord:
     reason: str
     tau_applied: np.ndarray | None = None
     push_force: np.ndarray | None = None
+    estimate: np.ndarray | None = None
+    estimator_times: tuple[float, ...] = ()
 
 
 def _log_warning(message: str) -> None:
@@ -102,7 +108,8 @@ def _push_schedule(mj_model: mujoco.MjModel, pushes: tuple[Push, ...], steps: in
 def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
              targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG,
              plant: PlantSettings | None = None, sensing: SensingSettings | None = None,
-             disturbances: Disturbances | None = None) -> SimulationRecord:  # fmt: skip
+             disturbances: Disturbances | None = None,
+             pin_model=None) -> SimulationRecord:  # fmt: skip
     """Run ``steps`` MuJoCo steps from rest at ``q0`` with the controller in the loop.
 
     Args:
@@ -115,6 +122,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         plant: Torque scale and bias of the actuators (the model mismatch is in ``mj_model``).
         sensing: What the controller reads instead of the exact state.
         disturbances: Actuation delay and pushes.
+        pin_model: The planner's model, needed by motion capture and the estimator.
 
     Returns:
         The record, truncated at the step where the pendulum fell or the state became
@@ -139,16 +147,33 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     x = np.zeros(nq + nv)
     plant, sensing = plant or PlantSettings(), sensing or SensingSettings()
     disturbances = disturbances or Disturbances()
-    sensor = None if sensing.exact else Sensor(sensing, nq, float(mj_model.opt.timestep))
+    dt = float(mj_model.opt.timestep)
+    estimated = sensing.resolved_estimator != "none" or sensing.markers is not None
+    if estimated and pin_model is None:
+        raise ParameterError("pin_model", None, "the planner's model (sensing estimates)")
+    observer = EstimatedSensing(sensing, pin_model, nq, dt) if estimated else None
+    marker_sites = []
+    if observer is not None:
+        n = observer.mocap.s.markers
+        try:
+            marker_sites = [mj_model.site(f"marker_{i}").id for i in range(n)]
+        except KeyError as e:
+            raise ParameterError("mj_model", "no marker sites",
+                                 f"sites marker_0 .. marker_{n - 1} (ModelOptions.markers)"
+                                 ) from e  # fmt: skip
+    sensor = None if sensing.exact or estimated else Sensor(sensing, nq, dt)
     actuator = Actuator(plant, disturbances.delay_steps, nu)
     exact_actuation = actuator.exact and not actuator.delay
     pushes = _push_schedule(mj_model, disturbances.pushes, steps)
     tau_applied = np.zeros((steps, nu))
+    estimate = np.zeros((steps, nq + nv)) if observer is not None else None
     push_force = np.zeros((steps, 3))
     x0 = np.concatenate([data.qpos, data.qvel])
     if sensor is not None:
         sensor.reset(x0)
     controller.reset(x0)
+    if observer is not None:
+        observer.reset(x0, np.zeros(nu))
     fell, reason, n = False, "", steps
     for k in range(steps):
         x[:nq], x[nq:] = data.qpos, data.qvel
@@ -161,13 +186,23 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         if angle > fall_angle_deg:
             fell, reason, n = True, f"pendulum fell ({angle:.1f} deg) at t = {t[k]:.3f} s", k + 1
             break
-        u = controller.step(x if sensor is None else sensor.measure(x, k), float(t[k]))
+        if observer is not None:
+            # The markers see the pole where it is now: after mj_step the sites still hold
+            # the kinematics of the previous step's positions.
+            mujoco.mj_kinematics(mj_model, data)
+            seen = observer.measure(x, k, data.site_xpos[marker_sites])
+            estimate[k] = seen
+        else:
+            seen = x if sensor is None else sensor.measure(x, k)
+        u = controller.step(seen, float(t[k]))
         if not np.all(np.isfinite(u)):
             fell, reason, n = True, f"controller returned non-finite torques at t = {t[k]:.3f} s", k
             break
         tau[k] = u
         applied = u if exact_actuation else actuator.apply(u)
         tau_applied[k] = applied
+        if observer is not None:
+            observer.applied(actuator.commanded if not exact_actuation else u)
         data.ctrl[:] = applied
         if pushes:
             data.xfrc_applied[:] = 0.0
@@ -185,4 +220,5 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     return SimulationRecord(t[sl], q[sl], v[sl], tau[sl], tip[sl], pivot[sl],
                             targets[:steps][sl].copy(), pendulum_angle_deg(pivot[sl], tip[sl])
                             if n else np.zeros(0), fell, reason, tau_applied[sl],
-                            push_force[sl])  # fmt: skip
+                            push_force[sl], None if estimate is None else estimate[sl],
+                            tuple(observer.times) if observer is not None else ())  # fmt: skip

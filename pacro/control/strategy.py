@@ -181,9 +181,11 @@ class _Common:
             solver=solver,
             problem=problem,
             pmpc_formulation=formulation,
+            compute_delay=request.compute_delay,
+            measured_delay=request.measured_delay,
         )
         plan = plan_problem = None
-        if controller == "pmpc":
+        if controller in ("pmpc", "lqr"):  # LQR runs along the plan PMPC would follow
             plan = preplan or (SETPOINT_PREPLAN if setpoint else PATH_PREPLAN)
             # The plan keeps the online problem's torque margin, so the MPC can follow it.
             plan_problem = ProblemSettings(

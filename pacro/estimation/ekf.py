@@ -1,0 +1,310 @@
+"""Extended Kalman filter on the full state of arm and pendulum, with a torque disturbance.
+
+State ``z = (q, v, d)``: the six joint positions and velocities of the planner's Pinocchio
+model (four arm joints, two passive hinges) and a slowly varying torque disturbance ``d`` on
+each arm joint (unmodelled friction, a torque bias), a random walk. The prediction is the
+model's semi-implicit Euler step (MuJoCo's ``Euler``) under the torques actually applied plus
+``d``, linearised with Pinocchio's analytical ABA derivatives. Joint readings update it at
+every step; a motion-capture frame (the two hinge angles) updates it at the instant it was
+taken, however late it arrives: the filter returns to its stored estimate of that instant and
+re-propagates, with the torques and joint readings of the steps since, to now. An innovation
+outside the chi-square gate is rejected and counted.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+from scipy.stats import chi2
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError
+
+N_ARM = 4
+MAX_REJECTED_IN_A_ROW = 3
+"""Readings of one kind rejected in a row before the next is accepted whatever its innovation
+(the filter, not the sensor, is then wrong)."""
+
+
+@dataclass(frozen=True)
+class EkfSettings:
+    """Noise model and limits of :class:`ExtendedKalmanFilter`.
+
+    Attributes:
+        joint_noise: Standard deviation of an arm encoder reading [rad].
+        pendulum_noise: Standard deviation of a hinge angle of a motion-capture frame [rad].
+        arm_acceleration_noise: Unmodelled arm joint acceleration (process noise) [rad/s^2].
+        pendulum_acceleration_noise: Unmodelled hinge acceleration (process noise) [rad/s^2].
+        disturbance_rate: Random-walk intensity of the torque disturbance [N m / s^0.5]
+            (0: no disturbance state is estimated beyond its initial value).
+        initial_disturbance: Standard deviation of the disturbance at reset [N m].
+        initial_position: Standard deviation of the positions at reset [rad].
+        initial_velocity: Standard deviation of the velocities at reset [rad/s].
+        gate_probability: Innovations beyond this chi-square quantile are rejected [-].
+        history: How far back a late frame may be applied [s].
+    """
+
+    joint_noise: float = 5e-4  # [rad]
+    pendulum_noise: float = 2e-3  # [rad]
+    arm_acceleration_noise: float = 1.0  # [rad/s^2]
+    pendulum_acceleration_noise: float = 2.0  # [rad/s^2]
+    disturbance_rate: float = 1.0  # [N m / s^0.5]
+    initial_disturbance: float = 1.0  # [N m]
+    initial_position: float = 1e-3  # [rad]
+    initial_velocity: float = 1e-2  # [rad/s]
+    gate_probability: float = 0.9999  # [-]
+    history: float = 0.05  # [s]
+
+    def __post_init__(self) -> None:
+        for name in ("joint_noise", "pendulum_noise", "initial_position", "initial_velocity",
+                     "history"):  # fmt: skip
+            value = getattr(self, name)
+            if not (is_finite(value) and value > 0):
+                raise ParameterError(name, value, "a finite number > 0")
+        for name in ("arm_acceleration_noise", "pendulum_acceleration_noise",
+                     "disturbance_rate", "initial_disturbance"):  # fmt: skip
+            value = getattr(self, name)
+            if not (is_finite(value) and value >= 0):
+                raise ParameterError(name, value, "a finite number >= 0")
+        if not (is_finite(self.gate_probability) and 0 < self.gate_probability < 1):
+            raise ParameterError("gate_probability", self.gate_probability, "in (0, 1)")
+
+
+@dataclass
+class EstimatorStats:
+    """Counters of a filter since its reset.
+
+    Attributes:
+        joint_updates: Joint readings applied.
+        frame_updates: Motion-capture frames applied.
+        rejected: Readings or frames rejected by the gate.
+        too_old: Frames older than the history (dropped).
+        replayed_steps: Steps re-propagated for late frames.
+    """
+
+    joint_updates: int = 0
+    frame_updates: int = 0
+    rejected: int = 0
+    too_old: int = 0
+    replayed_steps: int = 0
+
+
+class ExtendedKalmanFilter:
+    """EKF of the arm and pendulum state (built once; :meth:`reset`, then predict / update).
+
+    Time advances in steps of ``dt`` (the loop's period); readings arrive at step instants,
+    frames at any instant up to :attr:`EkfSettings.history` in the past.
+
+    Args:
+        model: The planner's Pinocchio model (six revolute joints: arm then hinges).
+        settings: Noise model.
+        dt: Loop period [s].
+    """
+
+    def __init__(self, model: pin.Model, settings: EkfSettings | None = None,
+                 dt: float = 0.002) -> None:  # fmt: skip
+        if model.nq != model.nv or model.nv != N_ARM + 2:
+            raise ParameterError("model", f"nq={model.nq}, nv={model.nv}",
+                                 "4 arm joints and 2 hinges, all revolute")  # fmt: skip
+        if not (is_finite(dt) and dt > 0):
+            raise ParameterError("dt", dt, "a finite number > 0 [s]")
+        self.model, self.data = model, model.createData()
+        self.s = settings or EkfSettings()
+        self.dt = float(dt)
+        n = model.nv
+        self.n, self.nz = n, 2 * n + N_ARM
+        self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
+        self._tau = np.zeros(n)
+        self._F = np.eye(self.nz)  # the identity blocks stay; the dynamic ones are rewritten
+        F = self._F
+        self._blocks = (F[n : 2 * n, :n], F[n : 2 * n, n : 2 * n], F[n : 2 * n, 2 * n :],
+                        F[:n, :n], F[:n, n : 2 * n], F[:n, 2 * n :])  # fmt: skip
+        self._tmp = np.zeros((self.nz, self.nz))
+        s = self.s
+        # Process noise per unit time (random walk of d) and per unit time^2 (accelerations).
+        self._q_rate = np.concatenate([np.zeros(2 * n), np.full(N_ARM, s.disturbance_rate**2)])
+        self._q_accel = np.concatenate([np.zeros(n), np.full(N_ARM, s.arm_acceleration_noise**2),
+                                        np.full(2, s.pendulum_acceleration_noise**2),
+                                        np.zeros(N_ARM)])  # fmt: skip
+        self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
+        self._pht = {m: np.zeros((self.nz, m)) for m in (2, N_ARM)}
+        self._streak = {2: 0, N_ARM: 0}
+        self._joints, self._hinges = slice(0, N_ARM), slice(N_ARM, n)
+        self._R_joint = self.s.joint_noise**2 * np.eye(N_ARM)
+        self._R_frame = self.s.pendulum_noise**2 * np.eye(2)
+        self._gate = {m: float(chi2.ppf(self.s.gate_probability, m)) for m in (2, N_ARM)}
+        # Ring buffer of the posteriors at the last steps (for late frames).
+        self._cap = max(2, int(math.ceil(self.s.history / self.dt)) + 2)
+        self._hz = np.zeros((self._cap, self.nz))
+        self._hp = np.zeros((self._cap, self.nz, self.nz))
+        # Per step: the linearisation of its full step (point, Jacobian, predicted mean), so a
+        # replay re-propagates a corrected estimate without re-evaluating the dynamics.
+        self._hlin = np.zeros((self._cap, self.nz))
+        self._hF = np.zeros((self._cap, self.nz, self.nz))
+        self._hprior = np.zeros((self._cap, self.nz))
+        self._dz = np.zeros(self.nz)
+        self._hu = np.zeros((self._cap, N_ARM))
+        self._hy = np.zeros((self._cap, N_ARM))
+        self._has_y = np.zeros(self._cap, dtype=bool)
+        self._ht = np.zeros(self._cap)
+        self.z = np.zeros(self.nz)
+        self.P = np.eye(self.nz)
+        self.u = np.zeros(N_ARM)
+        self.t = self._t0 = 0.0
+        self._k = 0  # steps since reset (the ring index is k % cap)
+        self.stats = EstimatorStats()
+
+    # -- public API ---------------------------------------------------------------------------
+    def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
+        """Start at state ``x0 = (q, v)`` at time ``t0`` [s], torque ``u0`` acting from then."""
+        s, n = self.s, self.n
+        self.z[:] = 0.0
+        self.z[: 2 * n] = x0
+        std = np.concatenate([np.full(n, s.initial_position), np.full(n, s.initial_velocity),
+                              np.full(N_ARM, max(s.initial_disturbance, 1e-9))])  # fmt: skip
+        self.P[:] = np.diag(std**2)
+        self.u[:] = 0.0 if u0 is None else u0
+        self.t = self._t0 = float(t0)
+        self._k = 0
+        self.stats = EstimatorStats()
+        self._streak = {2: 0, N_ARM: 0}
+        self._store()
+
+    def apply(self, u: np.ndarray) -> None:
+        """The arm torques acting from the current time until the next step [N m]."""
+        self.u[:] = u
+        self._hu[self._k % self._cap] = u
+
+    def predict(self) -> None:
+        """Advance one step of ``dt`` under the applied torque."""
+        i = self._k % self._cap
+        self._hlin[i] = self.z
+        self._propagate(self.dt, self.u)
+        self._hF[i], self._hprior[i] = self._F, self.z
+        self._k += 1
+        self.t = self._t0 + self._k * self.dt  # no drift from summing dt
+        self._store()
+
+    def update_joints(self, q_arm: np.ndarray) -> bool:
+        """Apply the arm's encoder reading taken now; False if the gate rejected it."""
+        ok = self._update(np.asarray(q_arm, dtype=float), self._joints, self._R_joint, N_ARM)
+        i = self._k % self._cap
+        self._hy[i], self._has_y[i] = q_arm, True
+        self._hz[i], self._hp[i] = self.z, self.P
+        self.stats.joint_updates += ok
+        return ok
+
+    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:
+        """Apply a motion-capture frame (the two hinge angles [rad]) taken at ``t_taken`` [s].
+
+        A frame from the past is applied at its own instant and the estimate re-propagated to
+        now. Returns False if it was rejected by the gate or is older than the history.
+        """
+        k0 = int(math.floor((t_taken - self._t0) / self.dt + 1e-9))
+        if t_taken > self.t + 1e-12 or k0 < max(0, self._k - self._cap + 2):
+            self.stats.too_old += t_taken <= self.t + 1e-12
+            return False
+        i0 = k0 % self._cap
+        self.z[:], self.P[:] = self._hz[i0], self._hp[i0]
+        h = max(0.0, t_taken - self._ht[i0])
+        if h > 1e-12:
+            self._propagate(h, self._hu[i0])
+        ok = self._update(np.asarray(hinges, dtype=float), self._hinges, self._R_frame, 2)
+        if h <= 1e-12:
+            self._hz[i0], self._hp[i0] = self.z, self.P
+        for k in range(k0, self._k):  # re-propagate with each step's torque and reading
+            i = k % self._cap
+            if k == k0 and h > 1e-12:  # the rest of the frame's step, through the dynamics
+                self._propagate(self.dt - h, self._hu[i])
+            else:  # the step's stored linearisation about the estimate it had
+                F = self._hF[i]
+                np.subtract(self.z, self._hlin[i], out=self._dz)
+                np.matmul(F, self._dz, out=self.z)
+                self.z += self._hprior[i]
+                np.matmul(F, self.P, out=self._tmp)
+                np.matmul(self._tmp, F.T, out=self.P)
+                self.P.flat[:: self.nz + 1] += self._q_step
+            j = (k + 1) % self._cap
+            if self._has_y[j]:
+                self._update(self._hy[j], self._joints, self._R_joint, N_ARM)
+            self._hz[j], self._hp[j] = self.z, self.P
+            self.stats.replayed_steps += 1
+        self.stats.frame_updates += ok
+        return ok
+
+    @property
+    def state(self) -> np.ndarray:
+        """The estimated ``(q, v)`` now (a view)."""
+        return self.z[: 2 * self.n]
+
+    @property
+    def disturbance(self) -> np.ndarray:
+        """The estimated torque disturbance on each arm joint [N m] (a view)."""
+        return self.z[self._d]
+
+    def forecast(self, horizon: float, u: np.ndarray | None = None) -> np.ndarray:
+        """The state ``horizon`` seconds ahead under torque ``u`` (default: the applied one).
+
+        The filter is left as it is: this is where the next torque will act.
+        """
+        q, v = self.z[self._q].copy(), self.z[self._v].copy()
+        u = self.u if u is None else u
+        steps = int(round(horizon / self.dt))
+        for _ in range(steps):
+            self._tau[:N_ARM] = u + self.z[self._d]
+            a = pin.aba(self.model, self.data, q, v, self._tau)
+            v += self.dt * a
+            q += self.dt * v
+        return np.concatenate([q, v])
+
+    # -- internals ----------------------------------------------------------------------------
+    def _store(self) -> None:
+        i = self._k % self._cap
+        self._hz[i], self._hp[i], self._ht[i] = self.z, self.P, self.t
+        self._hu[i], self._has_y[i] = self.u, False
+
+    def _propagate(self, h: float, u: np.ndarray) -> None:
+        """Semi-implicit Euler over ``h`` seconds, covariance through the linearisation."""
+        n, z = self.n, self.z
+        q, v, d = z[self._q], z[self._v], z[self._d]
+        np.add(u, d, out=self._tau[:N_ARM])
+        data = self.data
+        pin.computeABADerivatives(self.model, data, q, v, self._tau)  # fills Minv (full)
+        Fvq, Fvv, Fvd, Fqq, Fqv, Fqd = self._blocks
+        np.multiply(data.ddq_dq, h, out=Fvq)
+        np.multiply(data.ddq_dv, h, out=Fvv)
+        Fvv.flat[:: n + 1] += 1.0
+        np.multiply(data.Minv[:, :N_ARM], h, out=Fvd)
+        np.multiply(Fvq, h, out=Fqq)
+        Fqq.flat[:: n + 1] += 1.0
+        np.multiply(Fvv, h, out=Fqv)
+        np.multiply(Fvd, h, out=Fqd)
+        v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
+        q += h * v
+        np.matmul(self._F, self.P, out=self._tmp)
+        np.matmul(self._tmp, self._F.T, out=self.P)
+        self.P.flat[:: self.nz + 1] += self._q_rate * h + self._q_accel * (h * h)
+
+    def _update(self, y: np.ndarray, rows: slice, R: np.ndarray, m: int) -> bool:
+        """Kalman update with a reading of the state's ``rows`` (a selection: H = I[rows])."""
+        PHt = self._pht[m]
+        np.copyto(PHt, self.P[:, rows])
+        S = PHt[rows] + R
+        innovation = y - self.z[rows]
+        Sinv = np.linalg.inv(S)
+        if float(innovation @ Sinv @ innovation) > self._gate[m]:
+            # An outlier is rare; a run of them means the filter lost track: accept then.
+            self._streak[m] += 1
+            if self._streak[m] <= MAX_REJECTED_IN_A_ROW:
+                self.stats.rejected += 1
+                return False
+        self._streak[m] = 0
+        K = PHt @ Sinv
+        self.z += K @ innovation
+        self.P -= K @ PHt.T
+        np.add(self.P, self.P.T, out=self._tmp)  # keep it symmetric against round-off
+        np.multiply(self._tmp, 0.5, out=self.P)
+        return True
