@@ -4,10 +4,13 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 import mujoco
 import numpy as np
+
+if TYPE_CHECKING:
+    import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
@@ -109,7 +112,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
              targets: np.ndarray, steps: int, fall_angle_deg: float = FALL_ANGLE_DEG,
              plant: PlantSettings | None = None, sensing: SensingSettings | None = None,
              disturbances: Disturbances | None = None,
-             pin_model=None) -> SimulationRecord:  # fmt: skip
+             pin_model: pin.Model | None = None) -> SimulationRecord:  # fmt: skip
     """Run ``steps`` MuJoCo steps from rest at ``q0`` with the controller in the loop.
 
     Args:
