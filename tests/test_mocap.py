@@ -115,3 +115,12 @@ def test_markers_are_sites_of_the_generated_models():
     pm = load_pinocchio(params)
     assert all(pm.existFrame(f"marker_{i}") for i in range(4))
     assert load_mujoco(preset_params("default", "rotated")).nsite == 3  # none unless asked
+
+
+def test_markers_without_an_estimator_are_refused():
+    from pacro.control import SensingSettings
+
+    with pytest.raises(ParameterError, match="ekf or luenberger"):
+        SensingSettings(markers=4, estimator="none")
+    assert SensingSettings(markers=4).resolved_estimator == "ekf"
+    assert SensingSettings().resolved_estimator == "none"

@@ -22,6 +22,7 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
+from ..models.options import marker_fractions
 
 NOISE_LAWS: tuple[str, ...] = ("uniform-direction", "gaussian")
 
@@ -78,9 +79,8 @@ class MocapSettings:
     @property
     def fractions(self) -> np.ndarray:
         """The markers' fractions of the pole's length."""
-        if self.marker_fractions is not None:
-            return np.asarray(self.marker_fractions, dtype=float)
-        return np.linspace(0.4, 1.0, self.markers)
+        fractions = self.marker_fractions or marker_fractions(self.markers)
+        return np.asarray(fractions, dtype=float)
 
 
 def line_direction(points: np.ndarray, fractions: np.ndarray) -> np.ndarray:

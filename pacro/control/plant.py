@@ -125,6 +125,9 @@ class SensingSettings:
             raise ParameterError("marker_dropout", self.marker_dropout, "in [0, 1)")
         if self.markers is not None:
             self.mocap()  # markers, noise law: validated where defined
+            if self.estimator == "none":  # frames alone give no hinge velocities
+                raise ParameterError("estimator", self.estimator,
+                                     "ekf or luenberger with markers")  # fmt: skip
         _finite("joint_noise", self.joint_noise, 0.0)
         _finite("encoder_resolution", self.encoder_resolution, 0.0)
         _finite("pendulum_latency_s", self.pendulum_latency_s, 0.0)

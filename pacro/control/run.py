@@ -301,7 +301,7 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     conf = get_configuration(config.configuration)
     params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
     plant_params = params if config.plant.same_model else config.plant.apply(params)
-    if config.sensing.markers is not None or config.sensing.resolved_estimator != "none":
+    if config.sensing.resolved_estimator != "none":
         # The capture system's markers as sites of the plant's model.
         plant_params = replace(plant_params,
                                markers=marker_fractions(config.sensing.mocap().markers))

@@ -151,7 +151,7 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     plant, sensing = plant or PlantSettings(), sensing or SensingSettings()
     disturbances = disturbances or Disturbances()
     dt = float(mj_model.opt.timestep)
-    estimated = sensing.resolved_estimator != "none" or sensing.markers is not None
+    estimated = sensing.resolved_estimator != "none"
     if estimated and pin_model is None:
         raise ParameterError("pin_model", None, "the planner's model (sensing estimates)")
     observer = EstimatedSensing(sensing, pin_model, nq, dt) if estimated else None

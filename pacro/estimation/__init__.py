@@ -7,7 +7,8 @@ frames at their own time stamps; and the lab's observer for the comparison
 (:class:`LuenbergerObserver`: model prediction, constant gains on position innovations).
 """
 
-from .ekf import EkfSettings, EstimatorStats, ExtendedKalmanFilter
+from ._base import EstimatorStats
+from .ekf import EkfSettings, ExtendedKalmanFilter
 from .luenberger import LuenbergerObserver, LuenbergerSettings
 
 __all__ = ["EkfSettings", "EstimatorStats", "ExtendedKalmanFilter", "LuenbergerObserver",

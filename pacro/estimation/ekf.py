@@ -22,8 +22,8 @@ from scipy.stats import chi2
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
+from ._base import N_ARM, EstimatorStats, StateEstimate
 
-N_ARM = 4
 MAX_REJECTED_IN_A_ROW = 3
 """Readings of one kind rejected in a row before the next is accepted whatever its innovation
 (the filter, not the sensor, is then wrong)."""
@@ -73,26 +73,7 @@ class EkfSettings:
             raise ParameterError("gate_probability", self.gate_probability, "in (0, 1)")
 
 
-@dataclass
-class EstimatorStats:
-    """Counters of a filter since its reset.
-
-    Attributes:
-        joint_updates: Joint readings applied.
-        frame_updates: Motion-capture frames applied.
-        rejected: Readings or frames rejected by the gate.
-        too_old: Frames older than the history (dropped).
-        replayed_steps: Steps re-propagated for late frames.
-    """
-
-    joint_updates: int = 0
-    frame_updates: int = 0
-    rejected: int = 0
-    too_old: int = 0
-    replayed_steps: int = 0
-
-
-class ExtendedKalmanFilter:
+class ExtendedKalmanFilter(StateEstimate):
     """EKF of the arm and pendulum state (built once; :meth:`reset`, then predict / update).
 
     Time advances in steps of ``dt`` (the loop's period); readings arrive at step instants,
@@ -234,31 +215,6 @@ class ExtendedKalmanFilter:
             self.stats.replayed_steps += 1
         self.stats.frame_updates += ok
         return ok
-
-    @property
-    def state(self) -> np.ndarray:
-        """The estimated ``(q, v)`` now (a view)."""
-        return self.z[: 2 * self.n]
-
-    @property
-    def disturbance(self) -> np.ndarray:
-        """The estimated torque disturbance on each arm joint [N m] (a view)."""
-        return self.z[self._d]
-
-    def forecast(self, horizon: float, u: np.ndarray | None = None) -> np.ndarray:
-        """The state ``horizon`` seconds ahead under torque ``u`` (default: the applied one).
-
-        The filter is left as it is: this is where the next torque will act.
-        """
-        q, v = self.z[self._q].copy(), self.z[self._v].copy()
-        u = self.u if u is None else u
-        steps = int(round(horizon / self.dt))
-        for _ in range(steps):
-            self._tau[:N_ARM] = u + self.z[self._d]
-            a = pin.aba(self.model, self.data, q, v, self._tau)
-            v += self.dt * a
-            q += self.dt * v
-        return np.concatenate([q, v])
 
     # -- internals ----------------------------------------------------------------------------
     def _store(self) -> None:

@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from .ekf import N_ARM, EstimatorStats
+from ._base import N_ARM, EstimatorStats, StateEstimate
 
 
 @dataclass(frozen=True)
@@ -40,7 +40,7 @@ class LuenbergerSettings:
                 raise ParameterError(name, value, "a finite number >= 0")
 
 
-class LuenbergerObserver:
+class LuenbergerObserver(StateEstimate):
     """Model prediction + constant-gain correction (built once; the EKF's interface).
 
     Args:
@@ -104,13 +104,3 @@ class LuenbergerObserver:
         self._correct(np.asarray(hinges, dtype=float), slice(N_ARM, self.n), False)
         self.stats.frame_updates += 1
         return True
-
-    @property
-    def state(self) -> np.ndarray:
-        """The estimated ``(q, v)``."""
-        return self.z[: 2 * self.n]
-
-    @property
-    def disturbance(self) -> np.ndarray:
-        """The estimated arm torque offset [N m]."""
-        return self.z[2 * self.n :]
