@@ -29,8 +29,10 @@ def _step(f, z, u, h):
     return f.z.copy()
 
 
-def test_the_linearisation_matches_finite_differences(model):
-    f = ExtendedKalmanFilter(model, dt=DT)
+@pytest.mark.parametrize("friction", [{}, {"damping": (1.3, 0.5, 1.5, 0.15),
+                                             "coulomb": (1.7, 1.4, 0.7, 0.85)}])
+def test_the_linearisation_matches_finite_differences(model, friction):
+    f = ExtendedKalmanFilter(model, EkfSettings(coulomb_velocity=0.5, **friction), dt=DT)
     rng = np.random.default_rng(1)
     z = np.concatenate([_x0(model) + rng.normal(0, 0.05, 12), rng.normal(0, 0.5, 4)])
     u = rng.normal(0, 2.0, 4)
@@ -43,6 +45,48 @@ def test_the_linearisation_matches_finite_differences(model):
         dz[i] = eps
         fd[:, i] = (_step(f, z + dz, u, DT) - _step(f, z - dz, u, DT)) / (2 * eps)
     np.testing.assert_allclose(F, fd, atol=1e-6, rtol=1e-4)
+
+
+def _direction(model, q):
+    import pinocchio as pin
+
+    data = model.createData()
+    pin.framesForwardKinematics(model, data, q)
+    r = (data.oMf[model.getFrameId("pendulum_tip")].translation
+         - data.oMi[model.getJointId("pendulum_x")].translation)
+    return r / np.linalg.norm(r)
+
+
+def test_the_direction_model_matches_finite_differences(model):
+    f = ExtendedKalmanFilter(model, dt=DT)
+    rng = np.random.default_rng(2)
+    x0 = _x0(model)
+    x0[4:6] = (0.4, -0.3)  # tilted: the model holds at any tilt
+    f.reset(x0)
+    q = x0[:6]
+    u = _direction(model, q)
+    assert f.update_direction(u, f.t)  # no innovation: the estimate stays
+    np.testing.assert_allclose(f.state, x0, atol=1e-12)
+    eps, fd = 1e-6, np.zeros((3, 6))
+    for i in range(6):
+        dq = np.zeros(6)
+        dq[i] = eps
+        fd[:, i] = (_direction(model, q + dq) - _direction(model, q - dq)) / (2 * eps)
+    H = f._H[:, :6]
+    # H's rows are two unit vectors across u, applied to du/dq.
+    # du/dq is across u (rank 2), so E is found up to a multiple of u: take it across u.
+    E = np.linalg.lstsq(fd.T, H.T, rcond=None)[0].T
+    E -= np.outer(E @ u, u)
+    np.testing.assert_allclose(E @ fd, H, atol=1e-7)
+    np.testing.assert_allclose(E @ E.T, np.eye(2), atol=1e-6)
+    # A tilted measurement moves the hinges towards it, not the arm's encoders' states much.
+    f.reset(x0)
+    x1 = x0.copy()
+    x1[4] += 0.01
+    assert f.update_direction(_direction(model, x1[:6]), f.t)
+    assert abs(f.state[4] - x0[4]) > 0.5 * 0.01 * f.P[4, 4] / (f.P[4, 4] + 2e-3**2) - 1e-6
+    assert f.state[4] > x0[4]
+    _ = rng
 
 
 def _drive(filters, model, steps, frames):

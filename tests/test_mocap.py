@@ -53,7 +53,7 @@ def test_frames_are_taken_at_their_own_times_and_arrive_late(model):
     for k in range(60):  # 0.12 s of a still pole
         t = k * 0.002
         mc.observe(t, markers, q[:4])
-        frames += [(t, taken, h) for taken, h in mc.deliver(t)]
+        frames += [(t, f.taken, f.hinges) for f in mc.deliver(t)]
     taken = np.array([f[1] for f in frames])
     np.testing.assert_allclose(taken, np.arange(len(taken)) / 120.0, atol=1e-12)  # not rounded
     arrival = np.array([f[0] for f in frames])

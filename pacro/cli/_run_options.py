@@ -13,7 +13,7 @@ EXTRA_NAMES = (
     "plant_pendulum_mass", "plant_pendulum_length", "plant_friction", "plant_armature",
     "torque_scale", "torque_bias", "joint_noise", "encoder_resolution", "velocity_filter",
     "pendulum_rate", "pendulum_latency", "seed", "delay_steps", "pushes", "markers",
-    "marker_noise", "marker_noise_law", "marker_dropout", "estimator",
+    "marker_noise", "marker_noise_law", "marker_dropout", "estimator", "estimator_friction",
 )  # fmt: skip
 
 
@@ -42,6 +42,7 @@ EXTRA_FIELDS: dict[str, tuple[str, str]] = {
     "marker_noise_law": ("sensing", "marker_noise_law"),
     "marker_dropout": ("sensing", "marker_dropout"),
     "estimator": ("sensing", "estimator"),
+    "estimator_friction": ("sensing", "estimator_friction"),
 }
 """Each option of :func:`plant_options` -> (RunConfig field, field of that dataclass)."""
 assert set(EXTRA_FIELDS) == set(EXTRA_NAMES)
@@ -99,6 +100,9 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      default=None,
                      help="State estimator: ekf, luenberger (the lab's) or none [default: ekf "
                           "with markers, else none]."),
+        click.option("--estimator-friction", type=click.Choice(FRICTIONS), default=None,
+                     help="Joint friction the EKF models (the planner never does) "
+                          "[default: none]."),
         click.option("--delay-steps", type=int, default=0, show_default=True,
                      help="Torques applied this many 2 ms steps late."),
         click.option("--push", "pushes", multiple=True, metavar="T,IMPULSE,AXIS[,BODY]",
@@ -140,6 +144,7 @@ def run_extras(o: dict[str, Any]) -> dict[str, Any]:
                                    o["velocity_filter"], o["pendulum_rate"],
                                    o["pendulum_latency"], o["seed"], o["markers"],
                                    o["marker_noise"], o["marker_noise_law"],
-                                   o["marker_dropout"], o["estimator"]),
+                                   o["marker_dropout"], o["estimator"],
+                                   o["estimator_friction"]),
         "disturbances": Disturbances(o["delay_steps"], tuple(_push(p) for p in o["pushes"])),
     }

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._numbers import is_finite
+from ..estimation import Frame
 from ..exceptions import ParameterError, UnknownNameError
 from ..models.options import marker_fractions
 
@@ -113,8 +114,8 @@ class MotionCapture:
     """Frames of the pole's markers from the simulation's truth (built once).
 
     Call :meth:`observe` at every loop step with the marker sites' true positions and the arm's
-    joint reading; :meth:`deliver` returns the frames due by then as ``(time taken [s], hinge
-    angles [rad])``.
+    joint reading; :meth:`deliver` returns the frames due by then
+    (:class:`~pacro.estimation.Frame`: when taken, the measured direction, the hinge angles).
 
     Args:
         settings: The motion-capture system.
@@ -153,24 +154,23 @@ class MotionCapture:
                 t0, m0, qa0 = self._prev
                 w = (taken - t0) / (t - t0)
                 points, qa = m0 + w * (markers - m0), qa0 + w * (q_arm - qa0)
-            hinges = self._frame(points, qa)
+            frame = self._frame(taken, points, qa)
             self.frames_taken += 1
-            if hinges is None:
+            if frame is None:
                 self.frames_skipped += 1
             else:
-                self._queue.append((taken + self.s.latency_s, taken, hinges))
+                self._queue.append((taken + self.s.latency_s, frame))
             self._next += 1
         self._prev = (t, np.array(markers, dtype=float), np.array(q_arm, dtype=float))
 
-    def deliver(self, t: float) -> list[tuple[float, np.ndarray]]:
+    def deliver(self, t: float) -> list[Frame]:
         """The frames delivered by time ``t``, oldest first."""
         out = []
         while self._queue and self._queue[0][0] <= t + 1e-12:
-            _, taken, hinges = self._queue.popleft()
-            out.append((taken, hinges))
+            out.append(self._queue.popleft()[1])
         return out
 
-    def _frame(self, points: np.ndarray, q_arm: np.ndarray):
+    def _frame(self, taken: float, points: np.ndarray, q_arm: np.ndarray) -> Frame | None:
         s, f = self.s, self._fractions
         if s.noise_m > 0:
             if s.noise_law == "gaussian":
@@ -190,4 +190,4 @@ class MotionCapture:
         pin.forwardKinematics(self.model, self.data, self._q)
         j = self._hinge
         rotation = (self.data.oMi[self.model.parents[j]] * self.model.jointPlacements[j]).rotation
-        return np.array(hinge_angles(rotation.T @ d))
+        return Frame(taken, d, np.array(hinge_angles(rotation.T @ d)))

@@ -15,7 +15,13 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from ..estimation import EkfSettings, ExtendedKalmanFilter, LuenbergerObserver
+from ..estimation import (
+    EkfSettings,
+    ExtendedKalmanFilter,
+    LuenbergerObserver,
+    LuenbergerSettings,
+)
+from ..models.wam import IDENTIFIED_FRICTION
 from .mocap import MotionCapture
 from .plant import SensingSettings, Sensor
 
@@ -59,12 +65,16 @@ class EstimatedSensing:
         pole = float(np.linalg.norm(data.oMf[model.getFrameId("pendulum_tip")].translation
                                     - data.oMi[hinge].translation))  # fmt: skip
         self.mocap = MotionCapture(sensing.mocap(), model, dt)
+        friction = {}
+        if sensing.estimator_friction == "identified":
+            friction = {"damping": IDENTIFIED_FRICTION["damping"],
+                        "coulomb": IDENTIFIED_FRICTION["coulomb"]}  # fmt: skip
         if sensing.resolved_estimator == "luenberger":
-            self.filter = LuenbergerObserver(model, dt=dt)
+            self.filter = LuenbergerObserver(model, LuenbergerSettings(**friction), dt=dt)
         else:
             self.filter = ExtendedKalmanFilter(model, EkfSettings(
                 joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
-                pendulum_noise=frame_angle_noise(sensing, pole)), dt)  # fmt: skip
+                pendulum_noise=frame_angle_noise(sensing, pole), **friction), dt)  # fmt: skip
         self._out = np.zeros(2 * nq)
         self.times: list[float] = []
 
@@ -90,8 +100,8 @@ class EstimatedSensing:
         if k:
             f.predict()
             f.update_joints(q_arm)
-        for taken, hinges in frames:
-            f.update_frame(hinges, taken)
+        for frame in frames:
+            f.update_capture(frame)
         self._out[:] = f.state
         self.times.append(time.perf_counter() - start)
         return self._out

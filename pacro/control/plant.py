@@ -103,6 +103,9 @@ class SensingSettings:
         marker_dropout: Probability a marker is missing from a frame [-].
         estimator: ``ekf``, ``luenberger`` (the lab's) or ``none`` (``None``: ``ekf`` with
             markers, else ``none``).
+        estimator_friction: Joint friction the EKF models (``none`` or ``identified``, the
+            lab's damping and smoothed Coulomb friction; ``None``: none). The planner never
+            models it.
     """
 
     joint_noise: float = 0.0  # [rad]
@@ -116,10 +119,13 @@ class SensingSettings:
     marker_noise_law: str = "uniform-direction"
     marker_dropout: float = 0.0  # [-]
     estimator: str | None = None
+    estimator_friction: str | None = None
 
     def __post_init__(self) -> None:
         if self.estimator is not None and self.estimator not in ESTIMATORS:
             raise UnknownNameError("estimator", self.estimator, ESTIMATORS)
+        if self.estimator_friction is not None and self.estimator_friction not in FRICTIONS:
+            raise UnknownNameError("estimator friction", self.estimator_friction, FRICTIONS)
         _finite("marker_noise", self.marker_noise, 0.0)
         if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
             raise ParameterError("marker_dropout", self.marker_dropout, "in [0, 1)")

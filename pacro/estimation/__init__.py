@@ -7,9 +7,9 @@ frames at their own time stamps; and the lab's observer for the comparison
 (:class:`LuenbergerObserver`: model prediction, constant gains on position innovations).
 """
 
-from ._base import EstimatorStats
+from ._base import EstimatorStats, Frame
 from .ekf import EkfSettings, ExtendedKalmanFilter
 from .luenberger import LuenbergerObserver, LuenbergerSettings
 
-__all__ = ["EkfSettings", "EstimatorStats", "ExtendedKalmanFilter", "LuenbergerObserver",
-           "LuenbergerSettings"]
+__all__ = ["EkfSettings", "EstimatorStats", "ExtendedKalmanFilter", "Frame",
+           "LuenbergerObserver", "LuenbergerSettings"]

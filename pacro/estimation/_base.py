@@ -6,8 +6,21 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .._numbers import is_finite
+from ..exceptions import ParameterError
+
 N_ARM = 4
 """Actuated arm joints (the last two of the model's joints are the passive hinges)."""
+
+
+def check_friction(damping: tuple[float, ...], coulomb: tuple[float, ...],
+                   coulomb_velocity: float) -> None:  # fmt: skip
+    """Validate an estimator's friction model (per arm joint; ``ParameterError`` if not)."""
+    for name, value in (("damping", damping), ("coulomb", coulomb)):
+        if len(value) != N_ARM or not all(is_finite(c) and c >= 0 for c in value):
+            raise ParameterError(name, value, f"{N_ARM} finite numbers >= 0")
+    if not (is_finite(coulomb_velocity) and coulomb_velocity > 0):
+        raise ParameterError("coulomb_velocity", coulomb_velocity, "a finite number > 0 [rad/s]")
 
 
 @dataclass
@@ -29,6 +42,21 @@ class EstimatorStats:
     replayed_steps: int = 0
 
 
+@dataclass(frozen=True)
+class Frame:
+    """One motion-capture frame of the pole.
+
+    Attributes:
+        taken: When it was taken [s].
+        direction: The pole's measured unit direction in the world, pivot to tip.
+        hinges: The two hinge angles it gives at the arm's joint reading then [rad].
+    """
+
+    taken: float
+    direction: np.ndarray
+    hinges: np.ndarray
+
+
 class StateEstimate:
     """The estimate ``z = (q, v, d)``: positions, velocities, arm torque disturbance.
 
@@ -37,6 +65,13 @@ class StateEstimate:
 
     n: int
     z: np.ndarray
+
+    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:  # pragma: no cover
+        raise NotImplementedError
+
+    def update_capture(self, frame: Frame) -> bool:
+        """Apply a motion-capture frame (by default: its hinge angles)."""
+        return self.update_frame(frame.hinges, frame.taken)
 
     @property
     def state(self) -> np.ndarray:

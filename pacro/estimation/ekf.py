@@ -5,10 +5,13 @@ model (four arm joints, two passive hinges) and a slowly varying torque disturba
 each arm joint (unmodelled friction, a torque bias), a random walk. The prediction is the
 model's semi-implicit Euler step (MuJoCo's ``Euler``) under the torques actually applied plus
 ``d``, linearised with Pinocchio's analytical ABA derivatives. Joint readings update it at
-every step; a motion-capture frame (the two hinge angles) updates it at the instant it was
-taken, however late it arrives: the filter returns to its stored estimate of that instant and
-re-propagates, with the torques and joint readings of the steps since, to now. An innovation
-outside the chi-square gate is rejected and counted.
+every step; a motion-capture frame updates it at the instant it was taken, however late it
+arrives: the filter returns to its stored estimate of that instant and re-propagates, with the
+torques and joint readings of the steps since, to now. A frame is best given as the pole's
+measured direction in the world (:meth:`ExtendedKalmanFilter.update_direction`): its model
+is a function of the whole estimated configuration, so the arm's encoder noise, which enters
+hinge angles computed from a single joint reading, is filtered too. An innovation outside the
+chi-square gate is rejected and counted.
 """
 
 from __future__ import annotations
@@ -22,7 +25,7 @@ from scipy.stats import chi2
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from ._base import N_ARM, EstimatorStats, StateEstimate
+from ._base import N_ARM, EstimatorStats, Frame, StateEstimate, check_friction
 
 MAX_REJECTED_IN_A_ROW = 3
 """Readings of one kind rejected in a row before the next is accepted whatever its innovation
@@ -35,7 +38,8 @@ class EkfSettings:
 
     Attributes:
         joint_noise: Standard deviation of an arm encoder reading [rad].
-        pendulum_noise: Standard deviation of a hinge angle of a motion-capture frame [rad].
+        pendulum_noise: Standard deviation of a frame's pole direction (or of a hinge angle),
+            per axis across the pole [rad].
         arm_acceleration_noise: Unmodelled arm joint acceleration (process noise) [rad/s^2].
         pendulum_acceleration_noise: Unmodelled hinge acceleration (process noise) [rad/s^2].
         disturbance_rate: Random-walk intensity of the torque disturbance [N m / s^0.5]
@@ -45,20 +49,28 @@ class EkfSettings:
         initial_velocity: Standard deviation of the velocities at reset [rad/s].
         gate_probability: Innovations beyond this chi-square quantile are rejected [-].
         history: How far back a late frame may be applied [s].
+        damping: Viscous friction the filter models on each arm joint [N m s/rad].
+        coulomb: Coulomb friction the filter models on each arm joint, smoothed as
+            ``coulomb x tanh(v / coulomb_velocity)`` [N m].
+        coulomb_velocity: Joint speed of the smoothing [rad/s].
     """
 
     joint_noise: float = 5e-4  # [rad]
     pendulum_noise: float = 2e-3  # [rad]
-    arm_acceleration_noise: float = 1.0  # [rad/s^2]
-    pendulum_acceleration_noise: float = 2.0  # [rad/s^2]
+    arm_acceleration_noise: float = 0.05  # [rad/s^2]
+    pendulum_acceleration_noise: float = 0.1  # [rad/s^2]
     disturbance_rate: float = 1.0  # [N m / s^0.5]
     initial_disturbance: float = 1.0  # [N m]
     initial_position: float = 1e-3  # [rad]
     initial_velocity: float = 1e-2  # [rad/s]
     gate_probability: float = 0.9999  # [-]
     history: float = 0.05  # [s]
+    damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
+    coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
+    coulomb_velocity: float = 0.05  # [rad/s]
 
     def __post_init__(self) -> None:
+        check_friction(self.damping, self.coulomb, self.coulomb_velocity)
         for name in ("joint_noise", "pendulum_noise", "initial_position", "initial_velocity",
                      "history"):  # fmt: skip
             value = getattr(self, name)
@@ -111,9 +123,21 @@ class ExtendedKalmanFilter(StateEstimate):
                                         np.full(2, s.pendulum_acceleration_noise**2),
                                         np.zeros(N_ARM)])  # fmt: skip
         self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
+        self._damping = np.asarray(s.damping, dtype=float)
+        self._coulomb = np.asarray(s.coulomb, dtype=float)
+        self._friction = bool(self._damping.any() or self._coulomb.any())
+        self._slope = np.zeros(N_ARM)
         self._pht = {m: np.zeros((self.nz, m)) for m in (2, N_ARM)}
         self._streak = {2: 0, N_ARM: 0}
         self._joints, self._hinges = slice(0, N_ARM), slice(N_ARM, n)
+        # The pole's direction: pivot (the first hinge's origin) to tip, in the world.
+        self._kin = model.createData()
+        self._pivot = model.getJointId("pendulum_x")
+        self._tip = model.getFrameId("pendulum_tip")
+        if self._pivot >= model.njoints or self._tip >= model.nframes:
+            raise ParameterError("model", "no pendulum_x joint or pendulum_tip frame",
+                                 "the planner's model of arm and pendulum")  # fmt: skip
+        self._H = np.zeros((2, self.nz))
         self._R_joint = self.s.joint_noise**2 * np.eye(N_ARM)
         self._R_frame = self.s.pendulum_noise**2 * np.eye(2)
         self._gate = {m: float(chi2.ppf(self.s.gate_probability, m)) for m in (2, N_ARM)}
@@ -179,11 +203,27 @@ class ExtendedKalmanFilter(StateEstimate):
         return ok
 
     def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:
-        """Apply a motion-capture frame (the two hinge angles [rad]) taken at ``t_taken`` [s].
+        """Apply a frame's two hinge angles [rad] taken at ``t_taken`` [s].
 
         A frame from the past is applied at its own instant and the estimate re-propagated to
         now. Returns False if it was rejected by the gate or is older than the history.
         """
+        return self._late(t_taken, np.asarray(hinges, dtype=float), direction=False)
+
+    def update_direction(self, direction: np.ndarray, t_taken: float) -> bool:
+        """Apply a frame's measured pole direction (a unit vector in the world) of ``t_taken``.
+
+        As :meth:`update_frame`, with the direction's model: pivot to tip of the estimated
+        configuration, compared across the pole (two components, valid at any tilt).
+        """
+        return self._late(t_taken, np.asarray(direction, dtype=float), direction=True)
+
+    def update_capture(self, frame: Frame) -> bool:
+        """Apply a motion-capture frame: its measured direction (:meth:`update_direction`)."""
+        return self.update_direction(frame.direction, frame.taken)
+
+    def _late(self, t_taken: float, y: np.ndarray, direction: bool) -> bool:
+        """Apply frame ``y`` at the instant ``t_taken``, then re-propagate to now."""
         k0 = int(math.floor((t_taken - self._t0) / self.dt + 1e-9))
         if t_taken > self.t + 1e-12 or k0 < max(0, self._k - self._cap + 2):
             self.stats.too_old += t_taken <= self.t + 1e-12
@@ -193,7 +233,11 @@ class ExtendedKalmanFilter(StateEstimate):
         h = max(0.0, t_taken - self._ht[i0])
         if h > 1e-12:
             self._propagate(h, self._hu[i0])
-        ok = self._update(np.asarray(hinges, dtype=float), self._hinges, self._R_frame, 2)
+        ok = (
+            self._update_direction(y)
+            if direction
+            else self._update(y, self._hinges, self._R_frame, 2)
+        )
         if h <= 1e-12:
             self._hz[i0], self._hp[i0] = self.z, self.P
         for k in range(k0, self._k):  # re-propagate with each step's torque and reading
@@ -227,11 +271,18 @@ class ExtendedKalmanFilter(StateEstimate):
         n, z = self.n, self.z
         q, v, d = z[self._q], z[self._v], z[self._d]
         np.add(u, d, out=self._tau[:N_ARM])
+        if self._friction:  # the identified friction: viscous + smoothed Coulomb
+            va = v[:N_ARM]
+            t = np.tanh(va / self.s.coulomb_velocity)
+            self._tau[:N_ARM] -= self._damping * va + self._coulomb * t
+            self._slope[:] = self._damping + self._coulomb * (1.0 - t * t) / self.s.coulomb_velocity
         data = self.data
         pin.computeABADerivatives(self.model, data, q, v, self._tau)  # fills Minv (full)
         Fvq, Fvv, Fvd, Fqq, Fqv, Fqd = self._blocks
         np.multiply(data.ddq_dq, h, out=Fvq)
         np.multiply(data.ddq_dv, h, out=Fvv)
+        if self._friction:  # d ddq / d v_arm of the friction torque: -Minv slope
+            Fvv[:, :N_ARM] -= h * data.Minv[:, :N_ARM] * self._slope
         Fvv.flat[:: n + 1] += 1.0
         np.multiply(data.Minv[:, :N_ARM], h, out=Fvd)
         np.multiply(Fvq, h, out=Fqq)
@@ -262,5 +313,43 @@ class ExtendedKalmanFilter(StateEstimate):
         self.z += K @ innovation
         self.P -= K @ PHt.T
         np.add(self.P, self.P.T, out=self._tmp)  # keep it symmetric against round-off
+        np.multiply(self._tmp, 0.5, out=self.P)
+        return True
+
+    def _update_direction(self, measured: np.ndarray) -> bool:
+        """Kalman update with a measured pole direction: two components across the pole."""
+        model, data, n = self.model, self._kin, self.n
+        q = self.z[self._q]
+        pin.computeJointJacobians(model, data, q)  # also the joint placements
+        pin.updateFramePlacement(model, data, self._tip)
+        r = data.oMf[self._tip].translation - data.oMi[self._pivot].translation
+        length = float(np.linalg.norm(r))
+        u = r / length
+        frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        dr = (pin.getFrameJacobian(model, data, self._tip, frame)[:3]
+              - pin.getJointJacobian(model, data, self._pivot, frame)[:3])  # fmt: skip
+        # Two unit vectors across the predicted direction (the model's residual is 0 there).
+        axis = np.zeros(3)
+        axis[int(np.argmin(np.abs(u)))] = 1.0
+        e1 = np.cross(u, axis)
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(u, e1)
+        E = np.stack([e1, e2])
+        self._H[:, :n] = E @ dr / length  # E u = 0: the projection (I - u u^T) drops out
+        H = self._H
+        PHt = self.P @ H.T
+        S = H @ PHt + self._R_frame
+        innovation = E @ measured
+        Sinv = np.linalg.inv(S)
+        if float(innovation @ Sinv @ innovation) > self._gate[2]:
+            self._streak[2] += 1
+            if self._streak[2] <= MAX_REJECTED_IN_A_ROW:
+                self.stats.rejected += 1
+                return False
+        self._streak[2] = 0
+        K = PHt @ Sinv
+        self.z += K @ innovation
+        self.P -= K @ PHt.T
+        np.add(self.P, self.P.T, out=self._tmp)
         np.multiply(self._tmp, 0.5, out=self.P)
         return True

@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from ._base import N_ARM, EstimatorStats, StateEstimate
+from ._base import N_ARM, EstimatorStats, StateEstimate, check_friction
 
 
 @dataclass(frozen=True)
@@ -27,13 +27,20 @@ class LuenbergerSettings:
         position_gain: LP [-].
         velocity_gain: LD, velocity correction per position error of a reading [1/s].
         integral_gain: LI, arm torque offset correction per position error [N m / rad].
+        damping: Viscous friction the prediction models on each arm joint [N m s/rad].
+        coulomb: Coulomb friction it models, ``coulomb x tanh(v / coulomb_velocity)`` [N m].
+        coulomb_velocity: Joint speed of the smoothing [rad/s].
     """
 
     position_gain: float = 0.25  # [-]
     velocity_gain: float = 25.0  # [1/s]
     integral_gain: float = 0.0  # [N m / rad]
+    damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
+    coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
+    coulomb_velocity: float = 0.05  # [rad/s]
 
     def __post_init__(self) -> None:
+        check_friction(self.damping, self.coulomb, self.coulomb_velocity)
         for name in ("position_gain", "velocity_gain", "integral_gain"):
             value = getattr(self, name)
             if not (is_finite(value) and value >= 0):
@@ -79,7 +86,12 @@ class LuenbergerObserver(StateEstimate):
         """One step of the model under the applied torque."""
         n, z = self.n, self.z
         q, v = z[:n], z[n : 2 * n]
+        s = self.s
         self._tau[:N_ARM] = self.u + z[2 * n :]
+        va = v[:N_ARM]
+        self._tau[:N_ARM] -= np.multiply(s.damping, va) + np.multiply(
+            s.coulomb, np.tanh(va / s.coulomb_velocity)
+        )
         a = pin.aba(self.model, self.data, q, v, self._tau)
         v += self.dt * a
         q += self.dt * v

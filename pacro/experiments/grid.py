@@ -156,6 +156,7 @@ class RunSpec:
         markers: Motion capture of the pole with this many markers (``None``: none).
         marker_noise: Marker noise scale [m].
         estimator: ``ekf``, ``luenberger``, ``none`` (``None``: ``ekf`` with markers).
+        estimator_friction: Joint friction the EKF models (``None``: none).
         compute_delay: Steps from a solve's start state to when its torques act.
         push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
         push_axis: Its world direction.
@@ -190,6 +191,7 @@ class RunSpec:
     markers: int | None = None
     marker_noise: float = 0.0  # [m]
     estimator: str | None = None
+    estimator_friction: str | None = None
     compute_delay: int = 0
     push_impulse: float = 0.0  # [N s]
     push_axis: str = "x"
@@ -277,7 +279,8 @@ class RunSpec:
                                                  pendulum_latency_s=self.pendulum_latency_s,
                                                  seed=self.noise_seed, markers=self.markers,
                                                  marker_noise=self.marker_noise,
-                                                 estimator=self.estimator),
+                                                 estimator=self.estimator,
+                                                 estimator_friction=self.estimator_friction),
                          disturbances=Disturbances(self.delay_steps, pushes))  # fmt: skip
 
 
@@ -285,7 +288,7 @@ _LATER_FIELDS = {
     "plant_pendulum_mass": None, "plant_pendulum_length": None, "plant_friction": None,
     "joint_noise": 0.0, "noise_seed": 0, "pmpc_formulation": "pacro", "pendulum_rate_hz": None,
     "pendulum_latency_s": 0.0, "delay_steps": 0, "markers": None, "marker_noise": 0.0,
-    "estimator": None, "compute_delay": 0,
+    "estimator": None, "estimator_friction": None, "compute_delay": 0,
     "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0,
 }  # fmt: skip
 

@@ -23,6 +23,7 @@ _SPEC_FIELDS = {  # run option of the preset -> RunSpec field
     "pendulum_latency": "pendulum_latency_s", "joint_noise": "joint_noise",
     "plant_friction": "plant_friction", "delay_steps": "delay_steps",
     "compute_delay": "compute_delay", "estimator": "estimator",
+    "estimator_friction": "estimator_friction",
 }  # fmt: skip
 
 
