@@ -197,3 +197,30 @@ def test_computation_delay_forecasts_the_state_its_torques_act_on():
                                                           rel=0.05)  # fmt: skip
     with pytest.raises(ParameterError, match="compute_delay"):
         MpcSettings(horizon=5, factor=2, compute_delay=9)
+
+
+def test_the_unmodelled_torque_is_the_disturbance_minus_the_modelled_friction(model):
+    s = EkfSettings(damping=(1.0, 2.0, 0.0, 0.5), coulomb=(1.5, 0.0, 0.7, 0.2))
+    f = ExtendedKalmanFilter(model, s, dt=DT)
+    x = _x0(model)
+    x[6:10] = (0.2, -0.1, 0.0, 1.0)
+    f.reset(x)
+    f.z[12:] = (0.3, -0.2, 0.1, 0.0)
+    v = x[6:10]
+    friction = np.multiply(s.damping, v) + np.multiply(s.coulomb, np.tanh(v / s.coulomb_velocity))
+    np.testing.assert_allclose(f.unmodelled_torque, f.disturbance - friction, atol=1e-12)
+
+
+def test_compensation_removes_most_of_the_steady_tilt_friction_leaves():
+    """The identified friction in the plant only, exact sensing, the EKF in the loop."""
+    from pacro.control import SensingSettings, run
+
+    task = SetpointTask("x", 0.1, -1)
+    runs = {c: run(task, RunConfig(duration=3.0, plant=PlantSettings(friction="identified"),
+                                   sensing=SensingSettings(estimator="ekf",
+                                                           compensate_disturbance=c)))
+            for c in (False, True)}  # fmt: skip
+    off, on = (runs[c].metrics for c in (False, True))
+    assert runs[True].outcome == "balanced"
+    assert on.angle_error_deg < 0.8 * off.angle_error_deg
+    assert on.position_error_m < off.position_error_m

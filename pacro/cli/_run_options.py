@@ -14,6 +14,7 @@ EXTRA_NAMES = (
     "torque_scale", "torque_bias", "joint_noise", "encoder_resolution", "velocity_filter",
     "pendulum_rate", "pendulum_latency", "seed", "delay_steps", "pushes", "markers",
     "marker_noise", "marker_noise_law", "marker_dropout", "estimator", "estimator_friction",
+    "compensate_disturbance",
 )  # fmt: skip
 
 
@@ -43,6 +44,7 @@ EXTRA_FIELDS: dict[str, tuple[str, str]] = {
     "marker_dropout": ("sensing", "marker_dropout"),
     "estimator": ("sensing", "estimator"),
     "estimator_friction": ("sensing", "estimator_friction"),
+    "compensate_disturbance": ("sensing", "compensate_disturbance"),
 }
 """Each option of :func:`plant_options` -> (RunConfig field, field of that dataclass)."""
 assert set(EXTRA_FIELDS) == set(EXTRA_NAMES)
@@ -103,6 +105,10 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--estimator-friction", type=click.Choice(FRICTIONS), default=None,
                      help="Joint friction the EKF models (the planner never does) "
                           "[default: none]."),
+        click.option("--compensation/--no-compensation", "compensate_disturbance",
+                     default=True, show_default=True,
+                     help="With an estimator: subtract the torque it says acts beside the "
+                          "command (disturbance minus modelled friction) from every command."),
         click.option("--delay-steps", type=int, default=0, show_default=True,
                      help="Torques applied this many 2 ms steps late."),
         click.option("--push", "pushes", multiple=True, metavar="T,IMPULSE,AXIS[,BODY]",
@@ -145,6 +151,6 @@ def run_extras(o: dict[str, Any]) -> dict[str, Any]:
                                    o["pendulum_latency"], o["seed"], o["markers"],
                                    o["marker_noise"], o["marker_noise_law"],
                                    o["marker_dropout"], o["estimator"],
-                                   o["estimator_friction"]),
+                                   o["estimator_friction"], o["compensate_disturbance"]),
         "disturbances": Disturbances(o["delay_steps"], tuple(_push(p) for p in o["pushes"])),
     }

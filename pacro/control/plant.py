@@ -106,6 +106,10 @@ class SensingSettings:
         estimator_friction: Joint friction the EKF models (``none`` or ``identified``, the
             lab's damping and smoothed Coulomb friction; ``None``: none). The planner never
             models it.
+        compensate_disturbance: What the estimator says acts on the arm beside the command
+            (the EKF: its torque disturbance minus the friction it models) is subtracted from
+            every command: integral action against friction or a torque bias. The lab's
+            observer estimates no disturbance at LI = 0, so it changes nothing there.
     """
 
     joint_noise: float = 0.0  # [rad]
@@ -120,6 +124,7 @@ class SensingSettings:
     marker_dropout: float = 0.0  # [-]
     estimator: str | None = None
     estimator_friction: str | None = None
+    compensate_disturbance: bool = True
 
     def __post_init__(self) -> None:
         if self.estimator is not None and self.estimator not in ESTIMATORS:

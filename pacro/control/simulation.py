@@ -177,6 +177,8 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     controller.reset(x0)
     if observer is not None:
         observer.reset(x0, np.zeros(nu))
+    compensate = observer is not None and sensing.compensate_disturbance
+    sent = np.zeros(nu)
     fell, reason, n = False, "", steps
     for k in range(steps):
         x[:nq], x[nq:] = data.qpos, data.qvel
@@ -201,6 +203,9 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
         if not np.all(np.isfinite(u)):
             fell, reason, n = True, f"controller returned non-finite torques at t = {t[k]:.3f} s", k
             break
+        if compensate:  # cancel what the estimator says acts beside the command (friction, bias)
+            np.subtract(u, observer.filter.unmodelled_torque, out=sent)
+            u = sent
         tau[k] = u
         applied = u if exact_actuation else actuator.apply(u)
         tau_applied[k] = applied

@@ -74,6 +74,15 @@ class StateEstimate:
         return self.update_frame(frame.hinges, frame.taken)
 
     @property
+    def unmodelled_torque(self) -> np.ndarray:
+        """What acts on the arm beside the command, as far as the estimator knows [N m].
+
+        The loop subtracts it from the commands (``SensingSettings.compensate_disturbance``).
+        By default the estimated disturbance.
+        """
+        return self.disturbance
+
+    @property
     def state(self) -> np.ndarray:
         """The estimated ``(q, v)`` now (a view)."""
         return self.z[: 2 * self.n]

@@ -52,7 +52,8 @@ class EkfSettings:
         damping: Viscous friction the filter models on each arm joint [N m s/rad].
         coulomb: Coulomb friction the filter models on each arm joint, smoothed as
             ``coulomb x tanh(v / coulomb_velocity)`` [N m].
-        coulomb_velocity: Joint speed of the smoothing [rad/s].
+        coulomb_velocity: Joint speed of the smoothing [rad/s] (gentle: a compensation of a
+            steep Coulomb model chatters at rest, as the lab found on the rig).
     """
 
     joint_noise: float = 5e-4  # [rad]
@@ -67,7 +68,7 @@ class EkfSettings:
     history: float = 0.05  # [s]
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
-    coulomb_velocity: float = 0.05  # [rad/s]
+    coulomb_velocity: float = 0.3  # [rad/s]
 
     def __post_init__(self) -> None:
         check_friction(self.damping, self.coulomb, self.coulomb_velocity)
@@ -127,6 +128,7 @@ class ExtendedKalmanFilter(StateEstimate):
         self._coulomb = np.asarray(s.coulomb, dtype=float)
         self._friction = bool(self._damping.any() or self._coulomb.any())
         self._slope = np.zeros(N_ARM)
+        self._comp = np.zeros(N_ARM)
         self._pht = {m: np.zeros((self.nz, m)) for m in (2, N_ARM)}
         self._streak = {2: 0, N_ARM: 0}
         self._joints, self._hinges = slice(0, N_ARM), slice(N_ARM, n)
@@ -217,6 +219,15 @@ class ExtendedKalmanFilter(StateEstimate):
         configuration, compared across the pole (two components, valid at any tilt).
         """
         return self._late(t_taken, np.asarray(direction, dtype=float), direction=True)
+
+    @property
+    def unmodelled_torque(self) -> np.ndarray:
+        """What acts on the arm joints beside the command, by the model: ``d - friction(v)``."""
+        v = self.z[self.n : self.n + N_ARM]
+        np.multiply(self._damping, v, out=self._comp)
+        self._comp += self._coulomb * np.tanh(v / self.s.coulomb_velocity)
+        np.subtract(self.z[self._d], self._comp, out=self._comp)
+        return self._comp
 
     def update_capture(self, frame: Frame) -> bool:
         """Apply a motion-capture frame: its measured direction (:meth:`update_direction`)."""

@@ -37,7 +37,7 @@ class LuenbergerSettings:
     integral_gain: float = 0.0  # [N m / rad]
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
-    coulomb_velocity: float = 0.05  # [rad/s]
+    coulomb_velocity: float = 0.3  # [rad/s]
 
     def __post_init__(self) -> None:
         check_friction(self.damping, self.coulomb, self.coulomb_velocity)
