@@ -310,9 +310,14 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
 @_handle_errors
 def sweep_rig(seeds: int, controllers: str, **o: Any) -> None:
     """The lab rig's conditions: latency and computation delay scans, experiment 1 at H 20 f 4."""
+    from ..experiments import ResultStore
     from ..experiments.rig import RIG_CONTROLLERS, rig_grid
+    from ..experiments.rig_page import write_rig_page
 
     _run(rig_grid(seeds, _choices(controllers, "--controller", RIG_CONTROLLERS)), o)
+    page = write_rig_page(ResultStore(o["out_dir"]))
+    if page is not None:
+        click.echo(f"wrote {page}")
 
 
 @sweep.command("robustness")

@@ -32,6 +32,7 @@ class Metrics:
         torque_saturation: Fraction of steps with the torque at its limit, per arm joint [-].
         run_position_error_m: Mean tip error over the whole run, beside the report's window
             [m].
+        run_angle_error_deg: Mean tilt over the whole run [deg].
         plan_angle_deg: PMPC: mean tilt of the offline plan over the same window as
             ``angle_error_deg`` (a path's tilt is part of its motion: compare the two), NaN
             for plain MPC [deg].
@@ -59,6 +60,7 @@ class Metrics:
     torque_rate_nm: tuple[float, ...] = ()
     torque_saturation: tuple[float, ...] = ()
     run_position_error_m: float = math.nan
+    run_angle_error_deg: float = math.nan
     plan_angle_deg: float = math.nan
     angle_barrier_active: float = math.nan
     estimator_angle_rms_deg: float = math.nan

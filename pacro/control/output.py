@@ -92,7 +92,9 @@ def format_summary(result: RunResult) -> str:
          + ("" if math.isnan(m.plan_angle_deg) else f" (plan: {m.plan_angle_deg:.4g} deg)")),
         ("fell", f"{'YES: ' + result.reason if result.fell else 'no'}"),
         ("outcome", result.outcome),
-        ("position error (whole run)", f"{m.run_position_error_m:.4g} m"),
+        *([("position error (whole run)", f"{m.run_position_error_m:.4g} m"),
+           ("angle error (whole run)", f"{m.run_angle_error_deg:.4g} deg")]
+          if window != "whole run" else []),
         ("solver time (online)", f"{m.solver_time_s:.3f} s over {m.solves} solves"),
         ("per solve median / p95 / max", f"{m.solve_time_median_s * 1e3:.2f} / "
          f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),

@@ -369,9 +369,11 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
-    whole, _, _ = tracking_errors(record.tip, record.tip_target, record.angle_deg, "path")
+    whole, whole_angle, _ = tracking_errors(record.tip, record.tip_target, record.angle_deg,
+                                            "path")  # fmt: skip
     metrics = Metrics(pos, ang, window, **timing, torque_rate_nm=rate,
                       torque_saturation=saturation, run_position_error_m=whole,
+                      run_angle_error_deg=whole_angle,
                       plan_angle_deg=window_mean(plan.angle_deg, record.t.size, task.kind)
                       if plan else math.nan,
                       angle_barrier_active=barrier_share(controller.stats.barrier_active,
