@@ -78,6 +78,10 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="Write summary.json, run.npz and PNG plots here."),
         click.option("--no-plots", is_flag=True, help="With --out: skip the PNG plots."),
         click.option("--video", is_flag=True, help="With --out: also render run.mp4."),
+        click.option("--rerun", "rerun_file", type=click.Path(dir_okay=False, path_type=Path),
+                     default=None,
+                     help="Also write a Rerun recording (FILE.rrd; extra 'rerun'): truth vs "
+                          "estimate, markers, target, tip, torques."),
         click.option("--show-settings", is_flag=True,
                      help="Print the resolved settings (JSON) and exit without running."),
         click.option("--settings", "settings_file", type=click.Path(path_type=Path),
@@ -196,6 +200,15 @@ def _execute(task, **o: Any) -> None:
         return
     if out_dir is not None:
         check_writable_dir(out_dir)
+    rerun_file = o["rerun_file"]
+    if rerun_file is not None:
+        from .._io import check_writable_file
+        from ..viz.rerun import check_rerun
+
+        if rerun_file.suffix != ".rrd":
+            raise click.BadParameter(f"{rerun_file}: give a FILE.rrd", param_hint="--rerun")
+        check_writable_file(rerun_file)
+        check_rerun()
     from ..experiments import host_probe_ms
 
     probe = host_probe_ms() if out_dir is not None else None
@@ -209,6 +222,10 @@ def _execute(task, **o: Any) -> None:
         if video:
             click.echo(f"wrote {render_run(out_dir)}")
         click.echo(f"wrote {write_run_page(out_dir)}")
+    if rerun_file is not None:
+        from ..viz.rerun import write_rerun
+
+        click.echo(f"wrote {write_rerun(result, rerun_file)}")
     from ..control.outcome import FAILED_OUTCOMES
 
     if result.outcome in FAILED_OUTCOMES:

@@ -403,11 +403,19 @@ def sweep_claims(root: Path, out_file: Path | None) -> None:
 @click.argument("folder", type=click.Path(file_okay=False, path_type=Path))
 @_handle_errors
 def sweep_report(folder: Path) -> None:
-    """Rebuild results.csv/.parquet, report.md and the heat maps of a results folder."""
+    """Rebuild results.csv/.parquet, report.md and the heat maps of a results folder.
+
+    A folder made by ``pacro sweep rig`` also gets its rig page (README.md).
+    """
     from ..experiments import ResultStore
+    from ..experiments.rig_page import write_rig_page
 
-    _report(ResultStore(folder))
-
+    store = ResultStore(folder)
+    _report(store)
+    if any(" sweep rig" in c for c in store.commands()):
+        page = write_rig_page(store)
+        if page is not None:
+            click.echo(f"wrote {page}")
 
 
 @sweep.command("compare")

@@ -130,6 +130,7 @@ class MotionCapture:
         self._q = pin.neutral(model)
         self._queue: deque = deque()
         self.frames_taken = self.frames_skipped = 0
+        self.log: list[tuple[float, np.ndarray]] = []
         self.reset()
 
     def reset(self) -> None:
@@ -139,6 +140,7 @@ class MotionCapture:
         self._prev: tuple | None = None
         self._queue.clear()
         self.frames_taken = self.frames_skipped = 0
+        self.log = []  # (time taken [s], the visible markers as measured, N x 3 [m])
 
     def observe(self, t: float, markers: np.ndarray, q_arm: np.ndarray) -> None:
         """Take every frame due in the step that ended at loop time ``t``.
@@ -185,6 +187,7 @@ class MotionCapture:
             visible = self._rng.random(len(f)) >= s.dropout
             if visible.sum() < 2 or len(set(f[visible])) < 2:
                 return None
+        self.log.append((taken, points[visible]))
         d = line_direction(points[visible], f[visible])
         self._q[: len(q_arm)] = q_arm
         pin.forwardKinematics(self.model, self.data, self._q)

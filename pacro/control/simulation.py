@@ -54,6 +54,8 @@ class SimulationRecord:
         estimate: The state the controller read at each step when an estimator ran (q, v),
             else ``None``.
         estimator_times: Wall time of the estimator's work at each step [s] (empty without).
+        mocap_frames: Motion capture's frames as ``(time taken [s], measured markers N x 3
+            [m])`` (empty without markers).
     """
 
     t: np.ndarray
@@ -70,6 +72,7 @@ class SimulationRecord:
     push_force: np.ndarray | None = None
     estimate: np.ndarray | None = None
     estimator_times: tuple[float, ...] = ()
+    mocap_frames: tuple = ()
 
 
 def _log_warning(message: str) -> None:
@@ -229,4 +232,6 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
                             targets[:steps][sl].copy(), pendulum_angle_deg(pivot[sl], tip[sl])
                             if n else np.zeros(0), fell, reason, tau_applied[sl],
                             push_force[sl], None if estimate is None else estimate[sl],
-                            tuple(observer.times) if observer is not None else ())  # fmt: skip
+                            tuple(observer.times) if observer is not None else (),
+                            tuple(observer.mocap.log) if observer is not None else ()
+                            )  # fmt: skip

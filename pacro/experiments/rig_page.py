@@ -38,7 +38,11 @@ def _task_name(row: pd.Series) -> str:
 
 def rig_frame(store: ResultStore) -> pd.DataFrame:
     """The records with their outcome, a task name and the rig condition they belong to."""
-    frame = with_outcomes(store.load())
+    return derive(with_outcomes(store.load()))
+
+
+def derive(frame: pd.DataFrame) -> pd.DataFrame:
+    """The columns the page groups by: task name, preset latency and delay, max torque rate."""
     if frame.empty:
         return frame
     base = rig_fields()
@@ -147,12 +151,13 @@ def _lqr_lines(frame: pd.DataFrame) -> list[str]:
     for name in _TASKS:
         part = at[at["name"] == name]
         by = {c: part[part["controller"] == c] for c in ("mpc", "pmpc", "lqr")}
-        if any(p.empty for p in by.values()):
+        mpcs = [c for c in ("mpc", "pmpc") if not by[c].empty]
+        if by["lqr"].empty or not mpcs:
             continue
         column = "run_position_error_m" if name == "hold" else "position_error_m"
-        err = {c: p[column].astype(float).mean() for c, p in by.items()}
-        bad = {c: int(p["outcome"].isin(_FAIL).sum()) for c, p in by.items()}
-        best = min(("mpc", "pmpc"), key=lambda c: (bad[c], err[c]))
+        err = {c: p[column].astype(float).mean() for c, p in by.items() if not p.empty}
+        bad = {c: int(p["outcome"].isin(_FAIL).sum()) for c, p in by.items() if not p.empty}
+        best = min(mpcs, key=lambda c: (bad[c], err[c]))
         beats = (bad[best], err[best]) < (bad["lqr"], err["lqr"])
         out.append(f"- {name}: {best} {err[best]:.2e} m ({bad[best]} failed) against lqr "
                    f"{err['lqr']:.2e} m ({bad['lqr']} failed): "
