@@ -47,6 +47,7 @@ def write_rerun(result, path: str | os.PathLike) -> Path:
     import rerun as rr
 
     path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)  # checked writable before the run
     s, rec = result.settings, result.record
     params = s.model.apply(preset_params(s.preset, get_configuration(s.configuration).mount))
     model = load_pinocchio(params)
