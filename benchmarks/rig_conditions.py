@@ -52,10 +52,15 @@ cases = [(c, t, "pmpc", {**fields}) for c, fields in CONDITIONS.items()
 cases += [("the preset, lab configuration, 0.374 m pole", t, ctl,
            {**PRESET, "configuration": "lab", "model": ModelOptions(pendulum_length=0.374)})
           for t in TASKS for ctl in ("pmpc", "mpc", "lqr")]  # fmt: skip
+# The human-like configuration holds the second hinge at 88.8 deg, where hinge angles are
+# near singular: the pole direction's error is the estimator's figure there.
+cases += [("the preset, human-like", t, "pmpc", {**PRESET, "configuration": "human-like"})
+          for t in ("hold", "headline")]  # fmt: skip
 rows = []
 lines = ["| condition | task | controller | outcome | window error [m] | whole-run error [m] | "
          "window tilt [deg] | whole-run tilt [deg] | max mean abs dtau [N m/step] | "
-         "estimator angle RMS [deg] |", "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+         "estimator hinge angle RMS [deg] | estimator pole direction RMS [deg] |",
+         "|---|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
 probe = host_probe_ms()
 for condition, task, ctl, fields in cases:
     start = time.time()
@@ -66,11 +71,13 @@ for condition, task, ctl, fields in cases:
                  "run_position_error_m": m.run_position_error_m,
                  "angle_error_deg": m.angle_error_deg, "run_angle_error_deg": m.run_angle_error_deg,
                  "torque_rate_max_nm": max(m.torque_rate_nm),
-                 "estimator_angle_rms_deg": m.estimator_angle_rms_deg})  # fmt: skip
+                 "estimator_angle_rms_deg": m.estimator_angle_rms_deg,
+                 "estimator_direction_rms_deg": m.estimator_direction_rms_deg})  # fmt: skip
     lines.append(f"| {condition} | {task} | {ctl} | {r.outcome} | {m.position_error_m:.2e} | "
                  f"{m.run_position_error_m:.2e} | {m.angle_error_deg:.3f} | "
                  f"{m.run_angle_error_deg:.3f} | {max(m.torque_rate_nm):.2f} | "
-                 f"{m.estimator_angle_rms_deg:.3f} |")  # fmt: skip
+                 f"{m.estimator_angle_rms_deg:.3f} | "
+                 f"{m.estimator_direction_rms_deg:.3f} |")  # fmt: skip
     print(lines[-1], f"({time.time() - start:.0f} s)", flush=True)
 text = (f"Seed 0, one run per row; host probe {probe:.3f} ms. Window: the report's (setpoints: "
         "last 0.6 s; paths: the whole run). The estimator column is NaN where none ran.\n\n"

@@ -224,3 +224,21 @@ def test_compensation_removes_most_of_the_steady_tilt_friction_leaves():
     assert runs[True].outcome == "balanced"
     assert on.angle_error_deg < 0.8 * off.angle_error_deg
     assert on.position_error_m < off.position_error_m
+
+
+def test_the_pole_direction_error_is_free_of_the_hinges_parametrisation():
+    from pacro.control.metrics import estimator_metrics
+    from pacro.models import get_configuration
+
+    for name, hinge, ratio in (("rotated", 4, (0.9, 1.1)), ("human-like", 4, (0.0, 0.1))):
+        m = load_pinocchio(preset_params("default", get_configuration(name).mount))
+        q = np.tile(np.array(get_configuration(name).q), (5, 1))
+        v = np.zeros_like(q)
+        est = np.concatenate([q, v], axis=1)
+        est[:, hinge] += 0.01  # the first hinge off by 0.01 rad
+        e = estimator_metrics(q, v, est, (), m)
+        # Per axis: 0.01 rad on one of two axes is 0.01 / sqrt(2) pooled over both.
+        lo, hi = ratio
+        assert lo * 0.01 / np.sqrt(2) <= np.radians(e["estimator_direction_rms_deg"]) \
+            <= hi * 0.01 / np.sqrt(2) + 1e-9
+        assert np.radians(e["estimator_angle_rms_deg"]) == pytest.approx(0.01 / np.sqrt(2))

@@ -38,6 +38,8 @@ class Metrics:
             for plain MPC [deg].
         estimator_angle_rms_deg: RMS error of the estimated hinge angles against the truth
             over the run [deg] (NaN without an estimator).
+        estimator_direction_rms_deg: RMS error of the estimated pole direction in the world,
+            per axis across the pole [deg] (free of the hinges' parametrisation).
         estimator_rate_rms_deg_s: RMS error of the estimated hinge rates [deg/s].
         estimator_step_median_ms: Median wall time of the estimator's work per step [ms].
         angle_barrier_active: PMPC: share of the online solutions' running nodes where the
@@ -64,6 +66,7 @@ class Metrics:
     plan_angle_deg: float = math.nan
     angle_barrier_active: float = math.nan
     estimator_angle_rms_deg: float = math.nan
+    estimator_direction_rms_deg: float = math.nan
     estimator_rate_rms_deg_s: float = math.nan
     estimator_step_median_ms: float = math.nan
 
@@ -144,14 +147,40 @@ def window_mean(values: np.ndarray, steps: int, kind: str) -> float:
     return float(v[start:].mean())
 
 
+def pole_directions(model, q: np.ndarray) -> np.ndarray:
+    """Unit pivot-to-tip directions in the world of the configurations ``q`` (N x nq)."""
+    import pinocchio as pin
+
+    data = model.createData()
+    pivot, tip = model.getJointId("pendulum_x"), model.getFrameId("pendulum_tip")
+    out = np.zeros((q.shape[0], 3))
+    for k in range(q.shape[0]):
+        pin.forwardKinematics(model, data, q[k])
+        pin.updateFramePlacement(model, data, tip)
+        out[k] = data.oMf[tip].translation - data.oMi[pivot].translation
+    return out / np.linalg.norm(out, axis=1, keepdims=True)
+
+
 def estimator_metrics(q: np.ndarray, v: np.ndarray, estimate: np.ndarray | None,
-                      times: tuple[float, ...]) -> dict[str, float]:  # fmt: skip
-    """The estimator's hinge angle and rate errors against the truth, and its cost."""
+                      times: tuple[float, ...], model=None) -> dict[str, float]:  # fmt: skip
+    """The estimator's errors against the truth, and its cost.
+
+    With the planner's Pinocchio ``model``, also the error of the pole's direction in the
+    world: the hinge angles are a parametrisation, singular where the second hinge is at
+    90 deg (the human-like configuration holds it at 88.8 deg), the direction is not.
+    """
     if estimate is None or estimate.shape[0] == 0:
         return {}
     nq = q.shape[1]
     angle = estimate[:, nq - 2 : nq] - q[:, nq - 2 :]
     rate = estimate[:, -2:] - v[:, -2:]
-    return {"estimator_angle_rms_deg": float(np.degrees(np.sqrt(np.mean(angle**2)))),
+    direction = {}
+    if model is not None:
+        diff = pole_directions(model, estimate[:, :nq]) - pole_directions(model, q)
+        # Per axis across the pole (comparable with one hinge angle's error) [rad].
+        direction = {"estimator_direction_rms_deg": float(np.degrees(np.sqrt(
+            np.mean(np.sum(diff**2, axis=1)) / 2.0)))}  # fmt: skip
+    return {**direction,
+            "estimator_angle_rms_deg": float(np.degrees(np.sqrt(np.mean(angle**2)))),
             "estimator_rate_rms_deg_s": float(np.degrees(np.sqrt(np.mean(rate**2)))),
             "estimator_step_median_ms": 1e3 * float(np.median(times)) if times else math.nan}

@@ -104,7 +104,9 @@ def format_summary(result: RunResult) -> str:
             f"(beta {st.mpc.angle_beta:g}, {st.mpc.pmpc_formulation} formulation)")]
           if not math.isnan(m.angle_barrier_active) else []),
         *([("estimator", f"{st.sensing.resolved_estimator}: hinge angle RMS error "
-            f"{m.estimator_angle_rms_deg:.3g} deg, rate {m.estimator_rate_rms_deg_s:.3g} deg/s, "
+            f"{m.estimator_angle_rms_deg:.3g} deg (pole direction "
+            f"{m.estimator_direction_rms_deg:.3g} deg), rate "
+            f"{m.estimator_rate_rms_deg_s:.3g} deg/s, "
             f"median {m.estimator_step_median_ms:.3g} ms per step")]
           if not math.isnan(m.estimator_angle_rms_deg) else []),
         ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),

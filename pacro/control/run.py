@@ -379,7 +379,7 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
                       angle_barrier_active=barrier_share(controller.stats.barrier_active,
                                                          config.mpc.horizon),
                       **estimator_metrics(record.q, record.v, record.estimate,
-                                          record.estimator_times))  # fmt: skip
+                                          record.estimator_times, p.pin_model))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip

@@ -24,6 +24,8 @@ GOALS = {  # name -> bound; the report's exact-state figures and the lab's LQR i
     "estimator_angle_deg": 0.05, "estimator_ms": 0.2,
 }  # fmt: skip
 _FAIL = ("fell", "crashed", "failed")
+SINGULAR_HINGES = {"human-like": 88.8}
+"""Configurations whose second hinge sits near 90 deg [deg] (hinge angles near singular)."""
 _TASKS = ("hold", "headline", "circle", "spiral")
 _JOINTS = [f"torque_rate_nm.j{i}" for i in range(1, 5)]
 
@@ -133,12 +135,27 @@ def goal_rows(frame: pd.DataFrame) -> list[tuple[str, str, str, str]]:
     est = at[at["estimator_angle_rms_deg"].notna()] if "estimator_angle_rms_deg" in at else at[:0]
     if not est.empty:
         ok = est[~est["outcome"].isin(_FAIL)]
-        angle = ok["estimator_angle_rms_deg"].astype(float).mean()
         cost = est["estimator_step_median_ms"].astype(float).median()
         probe = est["host_probe_ms"].astype(float).median()
-        rows.append((f"estimator: hinge angle RMS error (mean of {len(ok)} runs that did not "
-                     "fail)", f"<= {GOALS['estimator_angle_deg']} deg", f"{angle:.3f} deg",
-                     _verdict(angle, GOALS["estimator_angle_deg"])))  # fmt: skip
+        bound = f"<= {GOALS['estimator_angle_deg']} deg"
+        if "estimator_direction_rms_deg" in ok and ok["estimator_direction_rms_deg"].notna().all():
+            e = ok["estimator_direction_rms_deg"].astype(float)
+            rows.append((f"estimator: pole direction RMS error, per axis (mean of {len(ok)} "
+                         "runs that did not fail)", bound, f"{e.mean():.3f} deg",
+                         _verdict(e.mean(), GOALS["estimator_angle_deg"])))  # fmt: skip
+        else:  # records from before the direction metric: hinge angles, singular ones apart
+            regular = ok[~ok["configuration"].isin(SINGULAR_HINGES)]
+            e = regular["estimator_angle_rms_deg"].astype(float)
+            rows.append((f"estimator: hinge angle RMS error (mean of {len(regular)} runs that "
+                         "did not fail, configurations with regular hinge angles)", bound,
+                         f"{e.mean():.3f} deg", _verdict(e.mean(), GOALS["estimator_angle_deg"])))
+            for conf in sorted(set(ok["configuration"]) & set(SINGULAR_HINGES)):
+                e = ok[ok["configuration"] == conf]["estimator_angle_rms_deg"].astype(float)
+                rows.append((f"estimator, {conf}: hinge angle RMS error (mean, median of "
+                             f"{len(e)}; the second hinge at {SINGULAR_HINGES[conf]} deg, where "
+                             "the first is ill-defined: not an error of the pole's direction)",
+                             bound, f"{e.mean():.3f}, {e.median():.3f} deg",
+                             "not judged on hinge angles"))  # fmt: skip
         rows.append(("estimator: median cost per 2 ms step (median of runs; host probe "
                      f"{probe:.2f} ms)", f"<= {GOALS['estimator_ms']} ms", f"{cost:.3f} ms",
                      _verdict(cost, GOALS["estimator_ms"])))  # fmt: skip
@@ -168,14 +185,18 @@ def _lqr_lines(frame: pd.DataFrame) -> list[str]:
 
 def _estimator_table(frame: pd.DataFrame) -> str:
     at = frame[frame["preset_latency"] & frame["preset_delay"] & frame["name"].isin(_TASKS)]
-    lines = ["| task | controller | hinge angle RMS [deg] | hinge rate RMS [deg/s] | "
-             "median cost [ms/step] | runs |", "|---|---|---|---|---|---|"]  # fmt: skip
+    lines = ["| task | controller | hinge angle RMS [deg] | pole direction RMS [deg] | "
+             "hinge rate RMS [deg/s] | median cost [ms/step] | runs |",
+             "|---|---|---|---|---|---|---|"]  # fmt: skip
     for name in _TASKS:
         for c in ("mpc", "pmpc", "lqr"):
             p = at[(at["name"] == name) & (at["controller"] == c)]
             if p.empty or "estimator_angle_rms_deg" not in p:
                 continue
+            direction = (p["estimator_direction_rms_deg"].astype(float).mean()
+                         if "estimator_direction_rms_deg" in p else float("nan"))
             lines.append(f"| {name} | {c} | {p['estimator_angle_rms_deg'].astype(float).mean():.3f}"
+                         f" | {direction:.3f}"
                          f" | {p['estimator_rate_rms_deg_s'].astype(float).mean():.2f} | "
                          f"{p['estimator_step_median_ms'].astype(float).median():.3f} | "
                          f"{len(p)} |")  # fmt: skip
