@@ -242,3 +242,11 @@ def test_the_pole_direction_error_is_free_of_the_hinges_parametrisation():
         assert lo * 0.01 / np.sqrt(2) <= np.radians(e["estimator_direction_rms_deg"]) \
             <= hi * 0.01 / np.sqrt(2) + 1e-9
         assert np.radians(e["estimator_angle_rms_deg"]) == pytest.approx(0.01 / np.sqrt(2))
+
+
+def test_estimator_options_alone_leave_the_sensing_exact():
+    from pacro.control import SensingSettings
+
+    assert SensingSettings(compensate_disturbance=False).exact
+    assert SensingSettings(estimator_friction="identified").exact
+    assert not SensingSettings(estimator="ekf").exact

@@ -151,8 +151,9 @@ class SensingSettings:
 
     @property
     def exact(self) -> bool:
-        """The controller sees MuJoCo's state."""
-        return replace(self, seed=0) == SensingSettings()
+        """The controller sees MuJoCo's state (how an estimator would be used does not count)."""
+        return replace(self, seed=0, estimator_friction=None,
+                       compensate_disturbance=True) == SensingSettings()  # fmt: skip
 
     @property
     def resolved_estimator(self) -> str:
