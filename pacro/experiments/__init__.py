@@ -17,6 +17,8 @@ from .grid import (
 from .probe import host_probe_ms
 from .record import STATUSES, execute, failed_record, flatten, ok_record
 from .report import cell_table, falls_table, heatmap_png, write_report
+from .rig import rig_grid
+from .rig_page import render_rig_page, write_rig_page
 from .robustness import (
     BASE_TASKS,
     PushResult,
@@ -29,6 +31,9 @@ from .store import ResultStore
 from .sweep import SweepPlan, plan_sweep, run_sweep
 
 __all__ = [
+    "rig_grid",
+    "render_rig_page",
+    "write_rig_page",
     "compare",
     "comparison_markdown",
     "write_comparison",
