@@ -195,8 +195,9 @@ def _estimator_table(frame: pd.DataFrame) -> str:
                 continue
             direction = (p["estimator_direction_rms_deg"].astype(float).mean()
                          if "estimator_direction_rms_deg" in p else float("nan"))
+            shown = "-" if math.isnan(direction) else f"{direction:.3f}"
             lines.append(f"| {name} | {c} | {p['estimator_angle_rms_deg'].astype(float).mean():.3f}"
-                         f" | {direction:.3f}"
+                         f" | {shown}"
                          f" | {p['estimator_rate_rms_deg_s'].astype(float).mean():.2f} | "
                          f"{p['estimator_step_median_ms'].astype(float).median():.3f} | "
                          f"{len(p)} |")  # fmt: skip
@@ -257,7 +258,9 @@ def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
                 *lines, ""]
     out += ["## The estimator (preset conditions)", "",
             "Errors of the estimate the controller read, against MuJoCo's truth, over each run;"
-            " cost: wall time of the estimator's work per 2 ms step.", "",
+            " cost: wall time of the estimator's work per 2 ms step. The pole direction's error"
+            " (per axis, free of the hinges' parametrisation) is recorded by runs made since it"
+            " was added; '-' where the records predate it.", "",
             _estimator_table(frame), "", "## MPC against the lab's hardware controller", "",
             *(_lqr_lines(frame) or ["(no lqr rows)"]), ""]
     return "\n".join(out)
