@@ -134,10 +134,10 @@ class MpcController:
         if self._delay:
             nx, ndx = factory.state.nx, factory.state.ndx
             top = self._max_delay if self._measured else self._delay
-            nodes = top // f + 2  # the steps until the next solution acts, and one
-            # Solutions in flight: one solve every f steps, each acting `delay` steps later.
+            # Nodes per policy: those until the next solution acts, and one; slots: solutions
+            # in flight (one solve every f steps, each acting `delay` steps later). Same count.
             slots = top // f + 2
-            self._policies = [_Policy(f, nodes, self.nu, nx, ndx) for _ in range(slots)]
+            self._policies = [_Policy(f, slots, self.nu, nx, ndx) for _ in range(slots)]
             # (slot, step it acts from, step its plan starts at)
             self._pending: deque[tuple[int, int, int]] = deque()
             self._active, self._active_start = 0, 0

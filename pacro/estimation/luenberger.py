@@ -67,6 +67,9 @@ class LuenbergerObserver(StateEstimate):
         self.z = np.zeros(2 * n + N_ARM)
         self.u = np.zeros(N_ARM)
         self._tau = np.zeros(n)
+        self._damping = np.asarray(self.s.damping, dtype=float)
+        self._coulomb = np.asarray(self.s.coulomb, dtype=float)
+        self._friction = bool(self._damping.any() or self._coulomb.any())
         self.t = 0.0
         self.stats = EstimatorStats()
 
@@ -86,12 +89,11 @@ class LuenbergerObserver(StateEstimate):
         """One step of the model under the applied torque."""
         n, z = self.n, self.z
         q, v = z[:n], z[n : 2 * n]
-        s = self.s
         self._tau[:N_ARM] = self.u + z[2 * n :]
-        va = v[:N_ARM]
-        self._tau[:N_ARM] -= np.multiply(s.damping, va) + np.multiply(
-            s.coulomb, np.tanh(va / s.coulomb_velocity)
-        )
+        if self._friction:  # the modelled friction: viscous + smoothed Coulomb
+            va = v[:N_ARM]
+            self._tau[:N_ARM] -= self._damping * va + self._coulomb * np.tanh(
+                va / self.s.coulomb_velocity)
         a = pin.aba(self.model, self.data, q, v, self._tau)
         v += self.dt * a
         q += self.dt * v

@@ -64,7 +64,7 @@ def _cell(part: pd.DataFrame, column: str = "run_position_error_m") -> str:
     return f"{mean:.2e} ({bad}/{len(part)} failed)" if bad else f"{mean:.2e}"
 
 
-def _pivot(frame: pd.DataFrame, rows: str, values: list, controllers: list[str],
+def _pivot(rows: str, values: list, controllers: list[str],
            column: str = "position_error_m") -> str:  # fmt: skip
     lines = [f"| {rows} | " + " | ".join(controllers) + " |",
              "|---|" + "---|" * len(controllers)]  # fmt: skip
@@ -233,13 +233,13 @@ def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
         values = [(f"{1e3 * lat:g} ms", part[np.isclose(part["pendulum_latency_s"].astype(float),
                                                         lat)]) for lat in RIG_LATENCIES]
         column = "run_position_error_m" if name == "hold" else "position_error_m"
-        out += [f"### {name}", "", _pivot(part, "latency", values, controllers, column), ""]
+        out += [f"### {name}", "", _pivot("latency", values, controllers, column), ""]
     head = frame[(frame["name"] == "headline") & frame["preset_latency"]]
     if not head.empty:
         values = [(f"{d} steps", head[head["compute_delay"].astype(int) == d])
                   for d in RIG_COMPUTE_DELAYS]  # fmt: skip
         out += ["## Computation delay (headline, 8 ms latency)", "",
-                _pivot(head, "delay", values, controllers), ""]
+                _pivot("delay", values, controllers), ""]
     exp1 = frame[frame["preset_latency"] & frame["preset_delay"] & (frame["task"] == "setpoint")
                  & (frame["noise_seed"] == 0) & (frame["distance"].astype(float) > 0)]  # fmt: skip
     if not exp1.empty:

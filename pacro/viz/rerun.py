@@ -22,8 +22,7 @@ _STRIDE = 5
 """Log 3-D poses every this many steps (10 ms); scalars at every step."""
 
 
-def _pole(model: pin.Model, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    data = model.createData()
+def _pole(model: pin.Model, data: pin.Data, q: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     pin.framesForwardKinematics(model, data, q)
     pivot = data.oMi[model.getJointId("pendulum_x")].translation.copy()
     return pivot, data.oMf[model.getFrameId("pendulum_tip")].translation.copy()
@@ -51,6 +50,7 @@ def write_rerun(result, path: str | os.PathLike) -> Path:
     s, rec = result.settings, result.record
     params = s.model.apply(preset_params(s.preset, get_configuration(s.configuration).mount))
     model = load_pinocchio(params)
+    data = model.createData()
     nq = rec.q.shape[1]
     stream = rr.RecordingStream("pacro")
     stream.save(str(path))
@@ -78,7 +78,7 @@ def write_rerun(result, path: str | os.PathLike) -> Path:
                                                            colors=[[230, 80, 40]]))  # fmt: skip
             if rec.estimate is not None:
                 stream.log("world/pole/estimate", rr.LineStrips3D(
-                    [list(_pole(model, rec.estimate[k, :nq]))], colors=[[40, 120, 230]]))
+                    [list(_pole(model, data, rec.estimate[k, :nq]))], colors=[[40, 120, 230]]))
         while j < len(frames) and frames[j][0] <= rec.t[k] + 1e-12:
             stream.set_time("sim_time", duration=float(frames[j][0]))  # when it was taken
             stream.log("world/markers", rr.Points3D(frames[j][1], radii=0.004,
