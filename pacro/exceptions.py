@@ -121,6 +121,20 @@ class TrajectoryFileError(InputError):
         super().__init__(f"{where}: {problem}")
 
 
+class LogFileError(InputError):
+    """A robot log (or its reference) is missing, malformed or has no usable rows.
+
+    Attributes:
+        path: The file.
+        problem: What is wrong.
+    """
+
+    def __init__(self, path: str, problem: str) -> None:
+        self.path = path
+        self.problem = problem
+        super().__init__(f"{path}: {problem}")
+
+
 class BarrierDomainError(PacroError, ValueError):
     """A strict log barrier was evaluated outside its domain (at or beyond its bound).
 

@@ -15,6 +15,7 @@ import numpy as np
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import FRICTIONS, ModelOptions, WamParams
+from ..models.options import check_friction_name
 
 PUSH_BODIES: tuple[str, ...] = ("tip", "forearm")
 ESTIMATORS: tuple[str, ...] = ("ekf", "luenberger", "none")
@@ -35,8 +36,8 @@ class PlantSettings:
     Attributes:
         pendulum_mass: The plant's pendulum mass [kg].
         pendulum_length: The plant's pendulum length [m].
-        friction: ``"none"`` or ``"identified"`` joint friction in the plant (MuJoCo damping and
-            frictionloss from the lab's identification).
+        friction: ``"none"``, ``"identified"`` (MuJoCo damping and frictionloss from the lab's
+            identification) or a ``*.json`` of ``pacro identify`` (also its armature).
         armature: Rotor inertia on each arm joint of the plant [kg m^2].
         torque_scale: Applied torque = scale x commanded + bias [-].
         torque_bias: Torque offset on every arm joint [N m].
@@ -56,8 +57,7 @@ class PlantSettings:
                 _finite(name, value, 0.0, strict=True)
         if self.armature is not None:
             _finite("armature", self.armature, 0.0)
-        if self.friction is not None and self.friction not in FRICTIONS:
-            raise UnknownNameError("plant friction", self.friction, FRICTIONS)
+        check_friction_name(self.friction, "plant friction")
         _finite("torque_scale", self.torque_scale, 0.0, strict=True)
         _finite("torque_bias", self.torque_bias)
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from .._io import write_atomic
 from .run import RunResult
+from .simulation import SimulationRecord
 
 
 def _save(fig, path: Path) -> Path:
@@ -24,20 +25,42 @@ def _save(fig, path: Path) -> Path:
 
 def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
     """Tip vs target per axis, pendulum angle, torques with limits, and a 3-D trace for paths."""
+    plan = result.preplan
+    return plot_record(result.record, Path(out_dir), result.torque_limits, result.task.kind,
+                       plan_tip=None if plan is None else plan.tip.p,
+                       plan_angle_deg=None if plan is None else plan.angle_deg)  # fmt: skip
+
+
+def plot_record(rec: SimulationRecord, out_dir: Path, torque_limits, kind: str,
+                plan_tip: np.ndarray | None = None, plan_angle_deg: np.ndarray | None = None,
+                tip_label: str = "tip") -> list[Path]:  # fmt: skip
+    """The plots of :func:`plot_run` from a record (a simulated run's or a real log's).
+
+    Args:
+        rec: The record.
+        out_dir: Folder of the PNG files.
+        torque_limits: Per joint [N m] (dashed lines).
+        kind: ``"path"`` adds the 3-D trace.
+        plan_tip: A planned tip trajectory on the record's rows (dotted), if any [m].
+        plan_angle_deg: Its tilt [deg].
+        tip_label: Legend of the tip's line.
+
+    Returns:
+        The files written.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rec = result.record
     written = []
     fig, axes = plt.subplots(3, 1, figsize=(8, 7), sharex=True)
     for i, (ax, name) in enumerate(zip(axes, "xyz", strict=True)):
         ax.plot(rec.t, rec.tip_target[:, i], "k--", label="target")
-        if result.preplan is not None:
+        if plan_tip is not None:
             n = rec.t.size
-            ax.plot(rec.t, result.preplan.tip.p[:n, i], ":", color="tab:green", label="preplanned")
-        ax.plot(rec.t, rec.tip[:, i], color="tab:blue", label="tip")
+            ax.plot(rec.t, plan_tip[:n, i], ":", color="tab:green", label="preplanned")
+        ax.plot(rec.t, rec.tip[:, i], color="tab:blue", label=tip_label)
         ax.set_ylabel(f"{name} [m]")
     axes[0].legend(loc="best", fontsize=8)
     axes[-1].set_xlabel("t [s]")
@@ -47,15 +70,15 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
 
     fig, ax = plt.subplots(figsize=(8, 3.5))
     ax.plot(rec.t, rec.angle_deg, label="closed loop")
-    if result.preplan is not None:
-        ax.plot(rec.t, result.preplan.angle_deg[: rec.t.size], ":", label="preplanned")
+    if plan_angle_deg is not None:
+        ax.plot(rec.t, plan_angle_deg[: rec.t.size], ":", label="preplanned")
     ax.set_xlabel("t [s]")
     ax.set_ylabel("angle to world z [deg]")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
     written.append(_save(fig, out_dir / "angle.png"))
 
-    limits = result.torque_limits
+    limits = torque_limits
     fig, axes = plt.subplots(rec.tau.shape[1], 1, figsize=(8, 7), sharex=True)
     for i, ax in enumerate(np.atleast_1d(axes)):
         ax.plot(rec.t, rec.tau[:, i])
@@ -67,7 +90,7 @@ def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
     fig.tight_layout()
     written.append(_save(fig, out_dir / "torques.png"))
 
-    if result.task.kind == "path":
+    if kind == "path":
         fig = plt.figure(figsize=(6, 6))
         ax = fig.add_subplot(projection="3d")
         speed = (

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..exceptions import ParameterError, UnknownNameError
 from . import trajectories as tr
 
 
@@ -114,20 +115,39 @@ class FigureEightTask:
 
 @dataclass(frozen=True)
 class FileTask:
-    """A user trajectory from a CSV or NPY file of (t, x, y, z) rows.
+    """A user trajectory from a file: (t, x, y, z) rows, or a lab reference.
 
     Attributes:
         path: The file.
-        relative: Positions are offsets from the initial tip (else absolute world positions).
+        relative: Positions are offsets from the initial tip (else absolute world positions);
+            a ``lab-wam`` reference is always relative.
+        kind: ``"path"``.
+        format: ``"rows"`` (CSV or NPY rows) or ``"lab-wam"`` (the lab's reference npz:
+            column 0, 8 ms, played ``loops`` times as on the rig).
+        loops: Plays of a ``lab-wam`` reference.
     """
 
     path: str
     relative: bool = False
     kind: str = "path"
+    format: str = "rows"
+    loops: int = 4
+
+    def __post_init__(self) -> None:
+        if self.format not in tr.REFERENCE_FORMATS:
+            raise UnknownNameError("trajectory format", self.format, tr.REFERENCE_FORMATS)
+        if not (isinstance(self.loops, int) and self.loops >= 1):
+            raise ParameterError("loops", self.loops, "an integer >= 1")
 
     def build(self, p0: np.ndarray, duration: float | None, dt: float) -> tr.Trajectory:
         """The trajectory read from the file, resampled to ``dt`` (``duration`` is the file's)."""
-        return tr.load_trajectory(Path(self.path), p0 if self.relative else None, dt)
+        if self.format == "rows":
+            return tr.load_trajectory(Path(self.path), p0 if self.relative else None, dt)
+        t_in, offsets = tr.load_reference(self.path, self.format, self.loops)
+        t = np.arange(int(round(t_in[-1] / dt)) + 1) * dt
+        p = np.column_stack([np.interp(t, t_in, offsets[:, i]) for i in range(3)])
+        return tr.Trajectory(f"{self.format} reference {Path(self.path).name}", t,
+                             np.asarray(p0) + p)  # fmt: skip
 
 
 Task = SetpointTask | CircleTask | SpiralTask | FigureEightTask | FileTask

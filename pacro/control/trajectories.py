@@ -269,6 +269,67 @@ def load_trajectory(path: str | Path, p0: np.ndarray | None = None, dt: float = 
     return Trajectory(f"file {path.name}", t, p)
 
 
+REFERENCE_FORMATS: tuple[str, ...] = ("rows", "lab-wam")
+"""``rows``: (t, x, y, z) rows in CSV or NPY; ``lab-wam``: the lab's ``eight_trajectories.npz``."""
+
+LAB_REFERENCE_DT = 0.008
+"""The lab's references are sampled every 8 ms (its evaluation script's time base) [s]."""
+
+
+def load_reference(path: str | Path, fmt: str = "lab-wam", loops: int = 4
+                   ) -> tuple[np.ndarray, np.ndarray]:  # fmt: skip
+    """Read a reference of tip offsets from the initial tip, in pacro's world frame.
+
+    ``lab-wam``: array ``pos`` of shape (N, K, 3) (or (N, 3)), offsets of the tip from its start
+    in the lab's world frame every 8 ms; column 0 is used, played ``loops`` times in a row as
+    on the rig (the lab's script tiles it 4 times), and turned into pacro's world
+    (:data:`pacro.models.CONVENTIONS` ``["lab-wam"]``). ``rows``: as :func:`load_trajectory`.
+
+    Args:
+        path: The file.
+        fmt: One of :data:`REFERENCE_FORMATS`.
+        loops: How many times the reference is played (``lab-wam``).
+
+    Returns:
+        (t from 0 [s], offsets N x 3 [m]).
+
+    Raises:
+        UnknownNameError: Unknown format.
+        TrajectoryFileError: Missing file, no ``pos`` array, wrong shape, NaN.
+    """
+    from ..exceptions import UnknownNameError
+    from ..models import get_conventions
+
+    if fmt not in REFERENCE_FORMATS:
+        raise UnknownNameError("reference format", fmt, REFERENCE_FORMATS)
+    if not (isinstance(loops, int) and loops >= 1):
+        raise TrajectoryFileError(str(path), f"loops must be an integer >= 1, got {loops!r}")
+    path = Path(path)
+    if fmt == "rows":
+        tr = load_trajectory(path, np.zeros(3), LAB_REFERENCE_DT)
+        return tr.t, tr.p
+    if not path.is_file():
+        raise TrajectoryFileError(str(path), "no such file")
+    try:
+        with np.load(path, allow_pickle=False) as data:
+            if "pos" not in data.files:
+                raise TrajectoryFileError(str(path), f"no array 'pos' (it has: "
+                                                     f"{', '.join(data.files) or 'none'})")  # fmt: skip
+            pos = np.asarray(data["pos"], dtype=float)
+    except (OSError, ValueError) as e:
+        raise TrajectoryFileError(str(path), f"not a readable .npz file ({e})") from e
+    if pos.ndim == 3 and pos.shape[2] == 3:
+        pos = pos[:, 0, :]
+    if pos.ndim != 2 or pos.shape[1] != 3 or pos.shape[0] < 2:
+        raise TrajectoryFileError(str(path), f"'pos' must be N x K x 3 or N x 3 with N >= 2, "
+                                             f"got shape {pos.shape}")  # fmt: skip
+    bad = np.nonzero(~np.all(np.isfinite(pos), axis=1))[0]
+    if bad.size:
+        raise TrajectoryFileError(str(path), "NaN or infinite value", int(bad[0]) + 1)
+    offsets = get_conventions("lab-wam").vectors(np.tile(pos, (loops, 1)))
+    return LAB_REFERENCE_DT * np.arange(offsets.shape[0]), offsets
+
+
 def _read_csv(path: Path) -> np.ndarray:
     rows = []
     for lineno, line in enumerate(path.read_text().splitlines(), start=1):

@@ -8,6 +8,8 @@ from .configurations import (
     configurations_for,
     get_configuration,
 )
+from .conventions import CONVENTIONS, LAB_PENDULUM, Conventions, get_conventions
+from .joint_params import JointParams, read_joint_params
 from .loaders import (
     ModelFiles,
     generate,
@@ -36,6 +38,12 @@ from .wam import (
 
 __all__ = [
     "ARM_JOINTS",
+    "CONVENTIONS",
+    "LAB_PENDULUM",
+    "Conventions",
+    "JointParams",
+    "get_conventions",
+    "read_joint_params",
     "CONFIGURATIONS",
     "REPORT_CONFIGURATIONS",
     "FRAMES",

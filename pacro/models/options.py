@@ -8,6 +8,7 @@ import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
+from .joint_params import is_params_file, read_joint_params
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
 
 FRICTIONS: tuple[str, ...] = ("none", "identified")
@@ -16,6 +17,21 @@ FRICTIONS: tuple[str, ...] = ("none", "identified")
 def marker_fractions(n: int) -> tuple[float, ...]:
     """``n`` marker positions evenly from 40 % to 100 % of the pendulum's length."""
     return tuple(float(f) for f in np.linspace(0.4, 1.0, n))
+
+
+def check_friction_name(value: str | None, what: str) -> None:
+    """Check a friction option: ``None``, a name of :data:`FRICTIONS` or a readable ``*.json``.
+
+    Raises:
+        UnknownNameError: Neither a name nor a ``.json`` path (lists the names).
+        ModelFileError: A parameter file that is missing or malformed.
+    """
+    if value is None or value in FRICTIONS:
+        return
+    if is_params_file(value):
+        read_joint_params(value)
+        return
+    raise UnknownNameError(what, value, (*FRICTIONS, "PARAMS.json"))
 
 
 @dataclass(frozen=True)
@@ -27,7 +43,9 @@ class ModelOptions:
         pendulum_mass: Pendulum mass [kg].
         pendulum_radius: Pendulum radius [m].
         torque_limits: Source of the J1..J4 torque limits (a key of ``TORQUE_LIMITS``).
-        friction: ``"none"`` or ``"identified"`` (the lab's viscous and Coulomb friction).
+        friction: ``"none"``, ``"identified"`` (the lab's viscous and Coulomb friction) or
+            a ``*.json`` file of ``pacro identify`` (its damping, Coulomb friction and armature
+            per joint).
         armature: Rotor inertia added on each arm joint [kg m^2].
         markers: Motion-capture marker sites on the pendulum, evenly from 40 % to 100 % of
             its length (``None``: the preset's, none).
@@ -54,8 +72,7 @@ class ModelOptions:
             raise ParameterError("armature", self.armature, "a finite number >= 0 [kg m^2]")
         if self.torque_limits is not None and self.torque_limits not in TORQUE_LIMITS:
             raise UnknownNameError("torque limits", self.torque_limits, sorted(TORQUE_LIMITS))
-        if self.friction is not None and self.friction not in FRICTIONS:
-            raise UnknownNameError("friction", self.friction, FRICTIONS)
+        check_friction_name(self.friction, "friction")
 
     def apply(self, params: WamParams) -> WamParams:
         """``params`` with these options applied."""
@@ -72,6 +89,10 @@ class ModelOptions:
                              friction=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
         elif self.friction == "none":
             params = replace(params, damping=(0.0,) * 4, friction=(0.0,) * 4)
+        elif is_params_file(self.friction):
+            jp = read_joint_params(self.friction)
+            params = replace(params, damping=jp.damping, friction=jp.coulomb,
+                             armature=jp.armature)  # fmt: skip
         if self.armature is not None:
             params = replace(params, armature=(float(self.armature),) * 4)
         if self.markers is not None:

@@ -13,7 +13,10 @@ from .video import load_run
 
 _SUMMARY_ROWS = (
     ("task", "task"), ("position error [m]", "position_error_m"),
-    ("angle error [deg]", "angle_error_deg"), ("fell", "fell"), ("reason", "reason"),
+    ("angle error [deg]", "angle_error_deg"),
+    ("position error, whole run [m]", "run_position_error_m"),
+    ("angle error, whole run [deg]", "run_angle_error_deg"),
+    ("outcome", "outcome"), ("fell", "fell"), ("reason", "reason"),
     ("solver time [s]", "solver_time_s"), ("solves", "solves"),
     ("per-solve median [s]", "solve_time_median_s"), ("per-solve max [s]", "solve_time_max_s"),
     ("iterations per solve", "iterations_mean"), ("deadline misses", "deadline_misses"),

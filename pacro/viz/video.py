@@ -14,7 +14,7 @@ import numpy as np
 from .._gl import backend
 from .._io import check_writable_file
 from ..exceptions import ModelFileError, ParameterError, RenderError
-from ..models import get_configuration, load_mujoco, preset_params
+from ..models import ModelOptions, get_configuration, load_mujoco, preset_params
 
 FORMATS = (".mp4", ".gif")
 TRACE_SEGMENTS = 150
@@ -64,7 +64,7 @@ class RunData:
     def duration(self) -> float:
         """Recorded time [s]."""
         t = self.arrays["t"]
-        return float(t.size * (t[1] - t[0])) if t.size > 1 else 0.0
+        return float(t[-1] - t[0] + (t[1] - t[0])) if t.size > 1 else 0.0
 
 
 def load_run(folder: str | os.PathLike) -> RunData:
@@ -87,10 +87,15 @@ def load_run(folder: str | os.PathLike) -> RunData:
 
 
 def scene_model(run: RunData) -> mujoco.MjModel:
-    """The scene MJCF of the run's model (configuration and preset from its summary)."""
+    """The scene MJCF of the run's model (configuration, preset and pendulum from its summary)."""
     settings = run.summary["settings"]
     mount = get_configuration(settings["configuration"]).mount
-    return load_mujoco(preset_params(settings["preset"], mount), scene=True)
+    params = preset_params(settings["preset"], mount)
+    pendulum = {k: v for k, v in settings.get("model", {}).items()
+                if k.startswith("pendulum_") and v is not None}  # fmt: skip
+    if pendulum:
+        params = ModelOptions(**pendulum).apply(params)
+    return load_mujoco(params, scene=True)
 
 
 def _marker(scene: mujoco.MjvScene, kind: int, size, pos, rgba) -> None:
@@ -138,7 +143,8 @@ def frames(run: RunData, settings: VideoSettings):
     trace_steps = max(1, int(2.0 / dt / TRACE_SEGMENTS))
     try:
         for i in range(n_frames):
-            k = min(int(round(i / settings.fps / dt)), t.size - 1)
+            # The sample at the frame's time (a real log's rows are not evenly spaced).
+            k = min(int(np.searchsorted(t, t[0] + i / settings.fps - 0.5 * dt)), t.size - 1)
             data.qpos[:] = q[k]
             mujoco.mj_forward(model, data)
             renderer.update_scene(data, camera=camera)
