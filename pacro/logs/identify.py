@@ -1,0 +1,142 @@
+"""Identify per-joint friction, armature and torque offset from logs, by least squares.
+
+For each arm joint the logged torque minus the rigid model's (gravity, inertia, the pendulum's
+load: :func:`pacro.logs.dynamics.rigid_torques`) is fitted by
+
+    b v + c tanh(v / 0.05) + J a + o
+
+(viscous, Coulomb, armature, offset) with b, c, J >= 0 (``scipy.optimize.lsq_linear``).
+The 95 % intervals come from the least-squares covariance with the sample count cut to the
+residual's effective one (its lag-1 autocorrelation: neighbouring 8 ms samples of a filtered
+signal are not independent), so they are honest about the data, not about the model's form.
+Fit on logs with motion (the tracking log); a hold cannot separate Coulomb friction from an
+offset, nor armature from anything: check on a held-out log.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..models.joint_params import JointParams, dumps
+from ._base import RobotLog
+from .dynamics import COULOMB_VELOCITY, Signals, components, friction_params, rigid_torques
+from .dynamics import signals as log_signals
+from .measure import LogKinematics, LogModel
+
+PARAMETERS: tuple[str, ...] = ("damping", "coulomb", "armature", "offset")
+
+
+@dataclass(frozen=True)
+class Identification:
+    """Identified joint parameters and how well they do.
+
+    Attributes:
+        params: The parameters.
+        ci95: Per parameter name, the (low, high) 95 % interval per joint.
+        fit_logs: The logs fitted.
+        fit_rms_nm: RMS residual per joint on the fitted logs [N m].
+        effective_samples: Effective sample count per joint (after autocorrelation).
+        cutoff_hz: Low-pass cutoff of the signals [Hz].
+    """
+
+    params: JointParams
+    ci95: dict[str, tuple[tuple[float, float], ...]]
+    fit_logs: tuple[str, ...]
+    fit_rms_nm: tuple[float, ...]
+    effective_samples: tuple[float, ...]
+    cutoff_hz: float
+
+    def document(self, tests: dict | None = None) -> str:
+        """The ``PARAMS.json`` text (with the intervals, the fit and ``tests``)."""
+        return dumps(self.params, ci95={k: [list(r) for r in v] for k, v in self.ci95.items()},
+                     fit={"logs": list(self.fit_logs), "rms_residual_nm": list(self.fit_rms_nm),
+                          "effective_samples": list(self.effective_samples),
+                          "cutoff_hz": self.cutoff_hz,
+                          "model": "b v + c tanh(v / %g) + J a + o" % COULOMB_VELOCITY},
+                     tests=tests or {})  # fmt: skip
+
+
+def _regressors(s: Signals, j: int) -> np.ndarray:
+    v, a = s.v[:, j], s.a[:, j]
+    return np.column_stack([v, np.tanh(v / COULOMB_VELOCITY), a, np.ones_like(v)])
+
+
+def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: float = 4.0
+             ) -> Identification:  # fmt: skip
+    """Fit :data:`PARAMETERS` per joint to ``logs`` (stacked).
+
+    Args:
+        logs: One or more logs with motion.
+        model: The rigid model (the rig's by default; its friction is ignored).
+        cutoff_hz: Low-pass cutoff of the signals [Hz].
+    """
+    from scipy.optimize import lsq_linear
+
+    model = model or LogModel()
+    kin = LogKinematics(model)
+    xs, ys = [[] for _ in range(4)], [[] for _ in range(4)]
+    for log in logs:
+        s = log_signals(log, kin, cutoff_hz)
+        gravity, inertia = rigid_torques(kin, s)
+        rest = s.tau - gravity - inertia
+        for j in range(4):
+            xs[j].append(_regressors(s, j))
+            ys[j].append(rest[:, j])
+    values = {k: [] for k in PARAMETERS}
+    ci = {k: [] for k in PARAMETERS}
+    rms, n_eff = [], []
+    order = ("damping", "coulomb", "armature", "offset")  # the regressors' columns
+    for j in range(4):
+        x, y = np.concatenate(xs[j]), np.concatenate(ys[j])
+        sol = lsq_linear(x, y, bounds=([0, 0, 0, -np.inf], [np.inf] * 4)).x
+        res = y - x @ sol
+        rho = float(np.corrcoef(res[:-1], res[1:])[0, 1])
+        eff = max(len(y) * (1 - rho) / (1 + rho), float(x.shape[1] + 1))
+        sigma2 = float(res @ res) / (eff - x.shape[1])
+        cov = sigma2 * np.linalg.pinv(x.T @ x) * (len(y) / eff)
+        half = 1.96 * np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        for i, name in enumerate(order):
+            values[name].append(float(sol[i]))
+            ci[name].append((float(sol[i] - half[i]), float(sol[i] + half[i])))
+        rms.append(float(np.sqrt(np.mean(res**2))))
+        n_eff.append(float(eff))
+    params = JointParams(**{k: tuple(values[k]) for k in PARAMETERS})
+    return Identification(params, {k: tuple(v) for k, v in ci.items()},
+                          tuple(log.path for log in logs), tuple(rms), tuple(n_eff),
+                          float(cutoff_hz))  # fmt: skip
+
+
+def residual_rms(log: RobotLog, friction: str | JointParams, model: LogModel | None = None,
+                 cutoff_hz: float = 4.0) -> tuple[float, tuple[float, ...]]:  # fmt: skip
+    """RMS of logged - model torque along ``log``: over all joints and per joint [N m].
+
+    Args:
+        log: The log.
+        friction: ``none``, ``identified``, a ``PARAMS.json`` or parameters.
+        model: The rigid model.
+        cutoff_hz: Low-pass cutoff [Hz].
+    """
+    kin = LogKinematics(model or LogModel())
+    s = log_signals(log, kin, cutoff_hz)
+    params = friction if isinstance(friction, JointParams) else friction_params(friction)
+    res = s.tau - sum(components(kin, s, params).values())
+    per = tuple(float(np.sqrt(np.mean(res[:, j] ** 2))) for j in range(4))
+    return float(np.sqrt(np.mean(res**2))), per
+
+
+def format_identification(ident: Identification) -> str:
+    """The parameters with their intervals, as ``pacro identify`` prints them."""
+    units = {"damping": "N m s/rad", "coulomb": "N m", "armature": "kg m^2", "offset": "N m"}
+    lines = [f"fitted on {', '.join(ident.fit_logs)} ({ident.cutoff_hz:g} Hz zero-lag "
+             "low-pass); value [95 % interval] per joint:"]
+    for name in PARAMETERS:
+        cells = [f"{v:.3g} [{lo:.3g}, {hi:.3g}]" for v, (lo, hi) in
+                 zip(getattr(ident.params, name), ident.ci95[name], strict=True)]
+        lines.append(f"  {name:<9} ({units[name]}): " + "; ".join(cells))
+    lines.append("  fit RMS residual J1..J4: " + " / ".join(f"{v:.3g}" for v in ident.fit_rms_nm)
+                 + " N m (effective samples " + " / ".join(f"{math.floor(n)}" for n in
+                                                          ident.effective_samples) + ")")
+    return "\n".join(lines)
