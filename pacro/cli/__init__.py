@@ -2,7 +2,8 @@
 
 One module per command group: :mod:`.models` (build-models), :mod:`.validate`
 (validate-models), :mod:`.run` (run-*), :mod:`.sweep` (sweep ...), :mod:`.viz` (render,
-view) and :mod:`.benchmark` (benchmark ...).
+view), :mod:`.logs` (log import, validate-log, identify) and :mod:`.benchmark`
+(benchmark ...).
 """
 
 from __future__ import annotations
@@ -13,6 +14,7 @@ import sys
 import click
 
 from .benchmark import benchmark
+from .logs import identify_command, log_group, validate_log
 from .models import build_models
 from .run import run_circle, run_figure_eight, run_setpoint, run_spiral, run_trajectory
 from .sweep import sweep
@@ -33,7 +35,8 @@ def main(verbose: bool) -> None:
 
 
 for _command in (build_models, validate_models, run_setpoint, run_circle, run_spiral,
-                 run_figure_eight, run_trajectory, benchmark, sweep, render, view):  # fmt: skip
+                 run_figure_eight, run_trajectory, benchmark, sweep, render, view, log_group,
+                 validate_log, identify_command):  # fmt: skip
     main.add_command(_command)
 
 if __name__ == "__main__":  # pragma: no cover

@@ -6,16 +6,17 @@ load: :func:`pacro.logs.dynamics.rigid_torques`) is fitted by
     b v + c tanh(v / 0.05) + J a + o
 
 (viscous, Coulomb, armature, offset) with b, c, J >= 0 (``scipy.optimize.lsq_linear``).
-The 95 % intervals come from the least-squares covariance with the sample count cut to the
-residual's effective one (its lag-1 autocorrelation: neighbouring 8 ms samples of a filtered
-signal are not independent), so they are honest about the data, not about the model's form.
+The 95 % intervals come from a moving-block bootstrap (blocks of 2 s, longer than the
+filtered signals' memory, resampled with a fixed seed and refitted 200 times): neighbouring
+8 ms samples are not independent, so textbook least-squares intervals would be far too
+narrow. They say how well the data pin a parameter down, not whether the model's form is
+right.
 Fit on logs with motion (the tracking log); a hold cannot separate Coulomb friction from an
 offset, nor armature from anything: check on a held-out log.
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,7 +39,7 @@ class Identification:
         ci95: Per parameter name, the (low, high) 95 % interval per joint.
         fit_logs: The logs fitted.
         fit_rms_nm: RMS residual per joint on the fitted logs [N m].
-        effective_samples: Effective sample count per joint (after autocorrelation).
+        blocks: Bootstrap blocks the fitted samples were cut into.
         cutoff_hz: Low-pass cutoff of the signals [Hz].
     """
 
@@ -46,14 +47,14 @@ class Identification:
     ci95: dict[str, tuple[tuple[float, float], ...]]
     fit_logs: tuple[str, ...]
     fit_rms_nm: tuple[float, ...]
-    effective_samples: tuple[float, ...]
+    blocks: int
     cutoff_hz: float
 
     def document(self, tests: dict | None = None) -> str:
         """The ``PARAMS.json`` text (with the intervals, the fit and ``tests``)."""
         return dumps(self.params, ci95={k: [list(r) for r in v] for k, v in self.ci95.items()},
                      fit={"logs": list(self.fit_logs), "rms_residual_nm": list(self.fit_rms_nm),
-                          "effective_samples": list(self.effective_samples),
+                          "bootstrap_blocks": self.blocks,
                           "cutoff_hz": self.cutoff_hz,
                           "model": "b v + c tanh(v / %g) + J a + o" % COULOMB_VELOCITY},
                      tests=tests or {})  # fmt: skip
@@ -64,22 +65,40 @@ def _regressors(s: Signals, j: int) -> np.ndarray:
     return np.column_stack([v, np.tanh(v / COULOMB_VELOCITY), a, np.ones_like(v)])
 
 
-def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: float = 4.0
-             ) -> Identification:  # fmt: skip
+BLOCK_S = 2.0
+"""Bootstrap block length [s]."""
+
+BOOTSTRAP = 200
+"""Bootstrap refits."""
+
+_BOUNDS = ([0.0, 0.0, 0.0, -np.inf], [np.inf] * 4)
+
+
+def _fit(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    from scipy.optimize import lsq_linear
+
+    return lsq_linear(x, y, bounds=_BOUNDS).x
+
+
+def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: float = 4.0,
+             seed: int = 0) -> Identification:  # fmt: skip
     """Fit :data:`PARAMETERS` per joint to ``logs`` (stacked).
 
     Args:
         logs: One or more logs with motion.
         model: The rigid model (the rig's by default; its friction is ignored).
         cutoff_hz: Low-pass cutoff of the signals [Hz].
+        seed: Seed of the bootstrap.
     """
-    from scipy.optimize import lsq_linear
-
     model = model or LogModel()
     kin = LogKinematics(model)
     xs, ys = [[] for _ in range(4)], [[] for _ in range(4)]
+    block_ids, offset = [], 0
     for log in logs:
         s = log_signals(log, kin, cutoff_hz)
+        ids = ((s.t - s.t[0]) // BLOCK_S).astype(int)
+        block_ids.append(ids + offset)
+        offset += int(ids.max()) + 1
         gravity, inertia = rigid_torques(kin, s)
         rest = s.tau - gravity - inertia
         for j in range(4):
@@ -87,25 +106,25 @@ def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: flo
             ys[j].append(rest[:, j])
     values = {k: [] for k in PARAMETERS}
     ci = {k: [] for k in PARAMETERS}
-    rms, n_eff = [], []
+    rms = []
     order = ("damping", "coulomb", "armature", "offset")  # the regressors' columns
+    blocks = np.concatenate(block_ids)
+    members = [np.nonzero(blocks == b)[0] for b in range(offset)]
+    rng = np.random.default_rng(seed)
+    draws = [np.concatenate([members[b] for b in rng.integers(0, offset, offset)])
+             for _ in range(BOOTSTRAP)]  # fmt: skip
     for j in range(4):
         x, y = np.concatenate(xs[j]), np.concatenate(ys[j])
-        sol = lsq_linear(x, y, bounds=([0, 0, 0, -np.inf], [np.inf] * 4)).x
-        res = y - x @ sol
-        rho = float(np.corrcoef(res[:-1], res[1:])[0, 1])
-        eff = max(len(y) * (1 - rho) / (1 + rho), float(x.shape[1] + 1))
-        sigma2 = float(res @ res) / (eff - x.shape[1])
-        cov = sigma2 * np.linalg.pinv(x.T @ x) * (len(y) / eff)
-        half = 1.96 * np.sqrt(np.clip(np.diag(cov), 0.0, None))
+        sol = _fit(x, y)
+        boot = np.array([_fit(x[rows], y[rows]) for rows in draws])
+        lo, hi = np.percentile(boot, [2.5, 97.5], axis=0)
         for i, name in enumerate(order):
             values[name].append(float(sol[i]))
-            ci[name].append((float(sol[i] - half[i]), float(sol[i] + half[i])))
-        rms.append(float(np.sqrt(np.mean(res**2))))
-        n_eff.append(float(eff))
+            ci[name].append((float(lo[i]), float(hi[i])))
+        rms.append(float(np.sqrt(np.mean((y - x @ sol) ** 2))))
     params = JointParams(**{k: tuple(values[k]) for k in PARAMETERS})
     return Identification(params, {k: tuple(v) for k, v in ci.items()},
-                          tuple(log.path for log in logs), tuple(rms), tuple(n_eff),
+                          tuple(log.path for log in logs), tuple(rms), offset,
                           float(cutoff_hz))  # fmt: skip
 
 
@@ -137,6 +156,6 @@ def format_identification(ident: Identification) -> str:
                  zip(getattr(ident.params, name), ident.ci95[name], strict=True)]
         lines.append(f"  {name:<9} ({units[name]}): " + "; ".join(cells))
     lines.append("  fit RMS residual J1..J4: " + " / ".join(f"{v:.3g}" for v in ident.fit_rms_nm)
-                 + " N m (effective samples " + " / ".join(f"{math.floor(n)}" for n in
-                                                          ident.effective_samples) + ")")
+                 + f" N m (intervals: {BOOTSTRAP} refits on {ident.blocks} blocks of "
+                 f"{BLOCK_S:g} s)")
     return "\n".join(lines)
