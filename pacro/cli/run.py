@@ -122,7 +122,7 @@ def _request(o: dict[str, Any], settings=None):
         "configuration": settings.configuration, "preset": settings.preset,
         "duration": settings.duration, "fall_angle_deg": settings.fall_angle_deg,
         "model": settings.model, "plant": settings.plant, "sensing": settings.sensing,
-        "disturbances": settings.disturbances}  # fmt: skip
+        "disturbances": settings.disturbances, "initial_q": settings.initial_q}  # fmt: skip
     mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
                       max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"],
                       angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"],
@@ -131,7 +131,8 @@ def _request(o: dict[str, Any], settings=None):
                       measured_delay=o["compute_delay"] == "measured")
     return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
                         "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
-                        **run_extras(o), **base}, controller=o["controller"], mpc=mpc)
+                        "initial_q": o.get("initial_q"), **run_extras(o), **base},
+                     controller=o["controller"], mpc=mpc)  # fmt: skip
 
 
 def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
@@ -317,19 +318,50 @@ def run_figure_eight(radius: float, omega: int, plane: str, ramp_time: float, **
     _execute(FigureEightTask(radius, omega, plane, ramp_time), **opts)
 
 
+def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
+    """The first sample of a real log as an initial state: its joints and hinge angles."""
+    from ..logs import LogKinematics, LogModel, read_log
+
+    log = read_log(path, fmt)
+    _, _, hinges = LogKinematics(LogModel(configuration=configuration)).measure(
+        log.q[:1], log.direction[:1])
+    return tuple(float(v) for v in (*log.q[0], *hinges[0]))
+
+
 @click.command("run-trajectory")
-@click.argument("file", type=click.Path(path_type=Path))
+@click.argument("file", type=click.Path(path_type=Path), required=False)
 @click.option(
     "--relative",
     is_flag=True,
     help="Positions are offsets from the initial tip (default: world positions).",
 )
+@click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
+              help="A reference file instead of FILE (see --format).")
+@click.option("--format", "fmt", type=click.Choice(("rows", "lab-wam")), default="rows",
+              show_default=True, help="rows: t, x, y, z (CSV or NPY); lab-wam: the lab's "
+                                      "reference npz (column 0, 8 ms, offsets, looped).")
+@click.option("--loops", type=click.IntRange(1), default=4, show_default=True,
+              help="Plays of a lab-wam reference in a row.")
+@click.option("--start-from", "start_log", type=click.Path(dir_okay=False, path_type=Path),
+              default=None, help="Start from this real log's first sample (its joints and "
+                                 "pendulum) instead of the configuration's posture.")
+@click.option("--start-format", type=click.Choice(("lab-wam", "pacro")), default="lab-wam",
+              show_default=True, help="Format of the --start-from log.")
 @run_options
 @_handle_errors
-def run_trajectory(file: Path, relative: bool, **opts: Any) -> None:
-    """Follow a user trajectory: a CSV (header allowed) or NPY file of t, x, y, z rows."""
+def run_trajectory(file: Path | None, relative: bool, reference: Path | None, fmt: str,
+                   loops: int, start_log: Path | None, start_format: str,
+                   **opts: Any) -> None:  # fmt: skip
+    """Follow a user trajectory: a CSV (header allowed) or NPY file of t, x, y, z rows, or a
+    reference file of the lab's (--reference REF --format lab-wam)."""
     from ..control import FileTask
-    from ..control.trajectories import load_trajectory
+    from ..control.trajectories import load_reference
 
-    load_trajectory(file)  # validate the file before any planning
-    _execute(FileTask(str(file), relative), **opts)
+    if (file is None) == (reference is None):
+        raise click.UsageError("give the trajectory as FILE or as --reference REF, not both")
+    path = file if file is not None else reference
+    task = FileTask(str(path), relative or fmt == "lab-wam", format=fmt, loops=loops)
+    load_reference(path, fmt, loops)  # validate the file before any planning
+    if start_log is not None:
+        opts["initial_q"] = _log_start(start_log, start_format, opts["configuration"])
+    _execute(task, **opts)

@@ -40,6 +40,11 @@ log = logging.getLogger(__name__)
 CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc", "lqr")
 
 
+def _check_initial_q(q: tuple[float, ...] | None) -> None:
+    if q is not None and (len(q) != 6 or not all(is_finite(v) for v in q)):
+        raise ParameterError("initial_q", q, "six finite angles: 4 arm joints, 2 hinges [rad]")
+
+
 @dataclass(frozen=True)
 class RunConfig:
     """What a run asks for (the strategy resolves the rest: :func:`resolve_run`).
@@ -59,6 +64,9 @@ class RunConfig:
         plant: How the simulated robot differs from the planner's model.
         sensing: What the controller reads instead of MuJoCo's exact state.
         disturbances: Actuation delay and pushes.
+        initial_q: Start here instead of at the configuration's posture: 4 arm joints and
+            the 2 hinge angles [rad] (e.g. a real log's first sample; ``None``: the
+            configuration's).
     """
 
     configuration: str = "rotated"
@@ -74,9 +82,11 @@ class RunConfig:
     plant: PlantSettings = field(default_factory=PlantSettings)
     sensing: SensingSettings = field(default_factory=SensingSettings)
     disturbances: Disturbances = field(default_factory=Disturbances)
+    initial_q: tuple[float, ...] | None = None  # [rad]
 
     def __post_init__(self) -> None:
         get_configuration(self.configuration)
+        _check_initial_q(self.initial_q)
         if self.controller not in CONTROLLERS:
             raise UnknownNameError("controller", self.controller, CONTROLLERS)
         if not (is_finite(self.duration) and self.duration > 0):
@@ -167,6 +177,7 @@ class RunSettings:
         mpc: The online controller, fully explicit.
         preplan: PMPC's plan settings (``None`` for plain MPC).
         preplan_problem: PMPC's plan problem, weights included (``None`` for plain MPC).
+        initial_q: The initial joints when not the configuration's [rad].
     """
 
     configuration: str
@@ -183,8 +194,10 @@ class RunSettings:
     mpc: ControllerSettings
     preplan: PreplanSettings | None
     preplan_problem: ProblemSettings | None
+    initial_q: tuple[float, ...] | None = None  # [rad]
 
     def __post_init__(self) -> None:
+        _check_initial_q(self.initial_q)
         RunConfig(configuration=self.configuration, preset=self.preset,
                   controller=self.controller, duration=self.duration,
                   fall_angle_deg=self.fall_angle_deg)  # fmt: skip  (validates those fields)
@@ -213,7 +226,7 @@ def resolve_run(task: Task, config: RunConfig | None = None, sim_dt: float | Non
     return RunSettings(config.configuration, config.preset, config.controller, r.strategy,
                        r.task_kind, config.duration, config.fall_angle_deg, config.model,
                        config.plant, config.sensing, config.disturbances, r.mpc, r.preplan,
-                       r.preplan_problem)  # fmt: skip
+                       r.preplan_problem, config.initial_q)  # fmt: skip
 
 
 def arm_reach(pin_model) -> tuple[np.ndarray, float]:
@@ -322,7 +335,7 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
         problem = replace(settings.mpc.problem, threads=cores)
         settings = replace(settings, mpc=replace(settings.mpc, problem=problem))
     mpc = settings.mpc
-    q0 = np.array(conf.q)
+    q0 = np.array(conf.q if settings.initial_q is None else settings.initial_q, dtype=float)
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
     limits = np.array(params.torque_limits)
     factory = ProblemFactory(pin_model, x0, limits, mpc.problem)
