@@ -1,5 +1,4 @@
-"""``pacro log import``, ``pacro validate-log``, ``pacro identify``: thin commands over
-:mod:`pacro.logs`."""
+"""``pacro log import``, ``validate-log`` and ``identify``: thin commands over pacro.logs."""
 
 from __future__ import annotations
 

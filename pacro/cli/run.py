@@ -72,6 +72,12 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                           "predicts fits in 75 %% of the control period (deterministic)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time [s]."),
+        click.option("--start-from", "start_log", type=click.Path(dir_okay=False, path_type=Path),
+                     default=None, metavar="LOG",
+                     help="Start from a real log's first sample (its joints and pendulum, in "
+                          "pacro's conventions) instead of the configuration's posture."),
+        click.option("--start-format", type=click.Choice(("lab-wam", "pacro")),
+                     default="lab-wam", show_default=True, help="Format of the --start-from log."),
         click.option("--fall-angle", type=click.FloatRange(0, 180, min_open=True), default=45.0,
                      show_default=True, help="Tilt [deg] that counts as a fall."),
         click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
@@ -189,6 +195,8 @@ def _execute(task, **o: Any) -> None:
         from ..control.rig import rig_options
 
         o = {**o, **{k: v for k, v in rig_options(o["rig"]).items() if k not in given}}
+    if o["start_log"] is not None:
+        o = {**o, "initial_q": _log_start(o["start_log"], o["start_format"], o["configuration"])}
     out_dir, video = o["out_dir"], o["video"]
     if video and out_dir is None:
         raise click.UsageError("--video needs --out DIR")
@@ -342,18 +350,15 @@ def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
                                       "reference npz (column 0, 8 ms, offsets, looped).")
 @click.option("--loops", type=click.IntRange(1), default=4, show_default=True,
               help="Plays of a lab-wam reference in a row.")
-@click.option("--start-from", "start_log", type=click.Path(dir_okay=False, path_type=Path),
-              default=None, help="Start from this real log's first sample (its joints and "
-                                 "pendulum) instead of the configuration's posture.")
-@click.option("--start-format", type=click.Choice(("lab-wam", "pacro")), default="lab-wam",
-              show_default=True, help="Format of the --start-from log.")
 @run_options
 @_handle_errors
 def run_trajectory(file: Path | None, relative: bool, reference: Path | None, fmt: str,
-                   loops: int, start_log: Path | None, start_format: str,
-                   **opts: Any) -> None:  # fmt: skip
-    """Follow a user trajectory: a CSV (header allowed) or NPY file of t, x, y, z rows, or a
-    reference file of the lab's (--reference REF --format lab-wam)."""
+                   loops: int, **opts: Any) -> None:  # fmt: skip
+    """Follow a user trajectory: a file of t, x, y, z rows, or a lab reference.
+
+    FILE is a CSV (header allowed) or NPY of t, x, y, z rows; --reference REF --format lab-wam
+    reads the lab's reference npz (column 0, 8 ms, offsets from the initial tip, looped).
+    """
     from ..control import FileTask
     from ..control.trajectories import load_reference
 
@@ -362,6 +367,4 @@ def run_trajectory(file: Path | None, relative: bool, reference: Path | None, fm
     path = file if file is not None else reference
     task = FileTask(str(path), relative or fmt == "lab-wam", format=fmt, loops=loops)
     load_reference(path, fmt, loops)  # validate the file before any planning
-    if start_log is not None:
-        opts["initial_q"] = _log_start(start_log, start_format, opts["configuration"])
     _execute(task, **opts)

@@ -313,8 +313,8 @@ def load_reference(path: str | Path, fmt: str = "lab-wam", loops: int = 4
     try:
         with np.load(path, allow_pickle=False) as data:
             if "pos" not in data.files:
-                raise TrajectoryFileError(str(path), f"no array 'pos' (it has: "
-                                                     f"{', '.join(data.files) or 'none'})")  # fmt: skip
+                present = ", ".join(data.files) or "none"
+                raise TrajectoryFileError(str(path), f"no array 'pos' (it has: {present})")
             pos = np.asarray(data["pos"], dtype=float)
     except (OSError, ValueError) as e:
         raise TrajectoryFileError(str(path), f"not a readable .npz file ({e})") from e

@@ -52,8 +52,10 @@ class Signals:
 
 def signals(log: RobotLog, kin: LogKinematics, cutoff_hz: float = 4.0, trim_s: float = 0.5
             ) -> Signals:  # fmt: skip
-    """Resample ``log`` to its median period and filter it (4th-order Butterworth, forward and
-    backward); ``trim_s`` is dropped at both ends, where the filter has no past or future.
+    """Resample ``log`` to its median period and low-pass it without phase lag.
+
+    The filter is a 4th-order Butterworth run forward and backward; ``trim_s`` is dropped at
+    both ends, where the filter has no past or future.
 
     Raises:
         ParameterError: A cutoff at or above the log's Nyquist rate, or a log too short.

@@ -56,7 +56,7 @@ class Identification:
                      fit={"logs": list(self.fit_logs), "rms_residual_nm": list(self.fit_rms_nm),
                           "bootstrap_blocks": self.blocks,
                           "cutoff_hz": self.cutoff_hz,
-                          "model": "b v + c tanh(v / %g) + J a + o" % COULOMB_VELOCITY},
+                          "model": f"b v + c tanh(v / {COULOMB_VELOCITY:g}) + J a + o"},
                      tests=tests or {})  # fmt: skip
 
 

@@ -59,8 +59,9 @@ def format_log_run(run: LogRun) -> str:
                 "skipped)"),
         ("conventions", log.conventions.description),
         ("task", run.kind + ("" if run.kind == "hold" else
-                             f" (reference starts at {run.reference_start_s:.3f} s, {run.loops} plays"
-                             + (", estimated" if run.reference_start_estimated else "") + ")")),
+                             f" (reference starts at {run.reference_start_s:.3f} s"
+                             + (", estimated" if run.reference_start_estimated else "")
+                             + f"; {run.loops} plays)")),
         ("window", f"{run.window_s[0]:.2f} .. {run.window_s[1]:.2f} s"),
         ("position error (window)", _m(run.position_error_m)),
         ("angle error (window)", f"{run.angle_error_deg:.4g} deg (max {run.max_angle_deg:.3g})"),

@@ -63,7 +63,7 @@ class Conventions:
         return np.asarray(values, dtype=float) @ self.rotation.T
 
     def positions_to_theirs(self, points: np.ndarray, pacro_shoulder: np.ndarray) -> np.ndarray:
-        """pacro world points (..., 3) in their world frame, the shoulders made to coincide."""
+        """Pacro world points (..., 3) in their world frame, the shoulders made to coincide."""
         rel = np.asarray(points, dtype=float) - np.asarray(pacro_shoulder, dtype=float)
         return rel @ self.rotation + np.asarray(self.shoulder)
 
