@@ -21,6 +21,7 @@ nav:
   - Control: control.md
   - Plant and sensing: plant.md
   - Experiments: experiments.md
+  - Real logs: logs.md
   - Seeing runs: seeing.md
   - Gymnasium: gym.md
   - Design decisions: design.md
