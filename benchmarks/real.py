@@ -29,7 +29,7 @@ import numpy as np
 from pacro._io import write_atomic
 from pacro.logs import ImportSettings, measure_log, read_log
 from pacro.logs.dynamics import compare
-from pacro.logs.identify import identify, residual_rms
+from pacro.logs.identify import identify, residual_by_motion, residual_rms
 from pacro.models import LAB_PENDULUM
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -83,6 +83,31 @@ def per_sample_rate(t: np.ndarray, tau: np.ndarray) -> list[float]:
     grid = np.arange(t[0], t[-1], SAMPLE)
     sampled = np.column_stack([np.interp(grid, t, tau[:, j]) for j in range(tau.shape[1])])
     return np.abs(np.diff(sampled, axis=0)).mean(axis=0).tolist()
+
+
+def open_loop_divergence(log, run, friction: str, limit: float = 0.05) -> float:
+    """Seconds until MuJoCo, fed the logged torques open loop from the log's first sample,
+    puts the tip ``limit`` m from the logged tip (what a rollout-based fit such as
+    ``mujoco.sysid`` has to work with on a closed-loop log of an unstable pole)."""
+    import mujoco
+
+    from pacro.logs import LogModel
+    from pacro.models import load_mujoco
+
+    m = load_mujoco(LogModel(friction=friction).params())
+    d = mujoco.MjData(m)
+    d.qpos[:] = run.record.q[0]
+    d.qvel[:4] = log.v[0]
+    tip = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, "pendulum_tip")
+    dt = m.opt.timestep
+    for k in range(int(log.duration / dt)):
+        t = k * dt
+        d.ctrl[:] = [np.interp(t, log.t, log.tau[:, j]) for j in range(4)]
+        mujoco.mj_step(m, d)
+        logged = [np.interp(t + dt, log.t, run.record.tip[:, i]) for i in range(3)]
+        if np.linalg.norm(d.site_xpos[tip] - logged) > limit:
+            return t + dt
+    return log.duration
 
 
 def fig_path(name: str) -> Path:
@@ -169,7 +194,11 @@ def main() -> None:
         futures = {key: pool.submit(run_sim, cmd, runs / f"{key[0]}_{key[1]}")
                    for key, cmd in cmds.items()}  # fmt: skip
         sims = {key: f.result() for key, f in futures.items()}
-    write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params)
+    diverge = {task: open_loop_divergence(log, run, str(params)) for task, log, run in
+               (("hold", hold_log, hold), ("tracking", track_log, track))}  # fmt: skip
+    split = {name: residual_by_motion(hold_log, fr) for name, fr in
+             (("none", "none"), ("params.json", ident.params))}  # fmt: skip
+    write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params, split, diverge)
     print(f"wrote {OUT / 'README.md'}")
 
 
@@ -179,7 +208,8 @@ def _row(name: str, err, run_err, tilt, ranges, rates) -> str:
             + " / ".join(f"{r:.3g}" for r in rates) + " |")
 
 
-def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params) -> None:
+def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params, split,
+               diverge) -> None:  # fmt: skip
     from pacro.logs.identify import BLOCK_S, BOOTSTRAP
 
     pub = hold.lab_figures["published"]
@@ -277,7 +307,22 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params)
               f"{mine:.3g} N m: {base / mine:.2f}x below the model without friction "
               f"(goal 2x: {'met' if base / mine >= 2 else 'not met'}). On the fitted "
               f"tracking log: {tests['none']['tracking'][0]:.3g} -> "
-              f"{tests['params.json']['tracking'][0]:.3g} N m.", ""]
+              f"{tests['params.json']['tracking'][0]:.3g} N m.", "",
+              "Where the held-out residual stays: the hold's samples split by whether the "
+              "joint moves (|v| > 0.05 rad/s) or sticks. A sticking joint's torque can be "
+              "anything within its static friction, which no function of the velocity "
+              "tells; a hold is mostly sticking.", "",
+              "| joint | share moving | moving: none -> params.json [N m] | "
+              "still: none -> params.json [N m] |", "|---|---|---|---|"]
+    for j in range(4):
+        (mn, sn, share), (mp, sp, _) = split["none"][j], split["params.json"][j]
+        lines.append(f"| J{j + 1} | {share:.2f} | {mn:.3g} -> {mp:.3g} ({mn / mp:.2f}x) | "
+                     f"{sn:.3g} -> {sp:.3g} ({sn / sp:.2f}x) |")
+    lines += ["", "Why a regression on the logged motion and not a rollout fit (`mujoco.sysid`): "
+              "fed the logged torques open loop from the log's first sample, MuJoCo with "
+              "`params.json` puts the tip 5 cm from the logged one after "
+              f"{diverge['hold']:.2f} s (hold) and {diverge['tracking']:.2f} s (tracking); the "
+              "logs are closed loop around an unstable pole.", ""]
     write_atomic(OUT / "README.md", "\n".join(lines) + "\n")
 
 

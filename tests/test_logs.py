@@ -407,3 +407,37 @@ def test_run_trajectory_takes_the_lab_reference_and_a_log_start(tmp_path):
     both = CliRunner().invoke(main, ["run-trajectory", str(EIGHT), "--reference", str(EIGHT)])
     assert both.exit_code == 2
     assert math.isfinite(q0[4]) and math.isfinite(q0[5])
+
+
+def test_pacro_format_with_a_rows_reference(tmp_path):
+    t = np.arange(0.0, 8.0, 0.008)
+    n = t.size
+    q = np.tile([0.0, -1.3, 0.0, 1.3], (n, 1))
+    d = np.tile([0.0, 0.0, 1.0], (n, 1))
+    np.savez(tmp_path / "log.npz", t=t, q=q, v=np.zeros((n, 4)), tau=np.zeros((n, 4)),
+             direction=d)  # fmt: skip
+    tr = 0.008 * np.arange(375)
+    ref = np.column_stack([tr, 0.05 * np.sin(tr), np.zeros(375), np.zeros(375)])
+    np.savetxt(tmp_path / "ref.csv", ref, delimiter=",", header="t,x,y,z")
+    run = measure_log(read_log(tmp_path / "log.npz", "pacro"),
+                      ImportSettings(reference=str(tmp_path / "ref.csv"), reference_start=2.0,
+                                     loops=1))
+    # The arm holds still: the error is the reference's own offset while it plays.
+    inside = (run.record.t >= 2.0) & (run.record.t <= 2.0 + ref[-1, 0])
+    expected = np.abs(np.interp(run.record.t[inside] - 2.0, ref[:, 0], ref[:, 1])).mean()
+    assert run.position_error_m == pytest.approx(expected, rel=1e-6)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["identify", "missing.npz", "--out", "p.json"], "no such file"),
+    (["identify", str(HOLD), "--out", "p.txt"], "PARAMS.json"),
+    (["validate-log", str(HOLD), "--friction", "sticky"], "valid choices"),
+    (["validate-log", str(HOLD), "--cutoff", "100"], "Nyquist"),
+    (["log", "import", str(HOLD), "--format", "bag", "--out", "o"], "bag"),
+])  # fmt: skip
+def test_log_commands_reject_bad_input_in_one_line(tmp_path, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 2, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert not any(tmp_path.iterdir())

@@ -146,6 +146,27 @@ def residual_rms(log: RobotLog, friction: str | JointParams, model: LogModel | N
     return float(np.sqrt(np.mean(res**2))), per
 
 
+def residual_by_motion(log: RobotLog, friction: str | JointParams, model: LogModel | None = None,
+                       threshold: float = COULOMB_VELOCITY, cutoff_hz: float = 4.0
+                       ) -> tuple[tuple[float, float, float], ...]:  # fmt: skip
+    """Per joint: RMS residual while moving, while still, and the share of samples moving.
+
+    A joint moves when |v| > ``threshold``. A still joint sticks: its torque can be anything
+    within its static friction, which no function of the velocity can tell.
+    """
+    kin = LogKinematics(model or LogModel())
+    s = log_signals(log, kin, cutoff_hz)
+    params = friction if isinstance(friction, JointParams) else friction_params(friction)
+    res = s.tau - sum(components(kin, s, params).values())
+    out = []
+    for j in range(4):
+        moving = np.abs(s.v[:, j]) > threshold
+        rms = [float(np.sqrt(np.mean(res[m, j] ** 2))) if m.any() else float("nan")
+               for m in (moving, ~moving)]  # fmt: skip
+        out.append((rms[0], rms[1], float(moving.mean())))
+    return tuple(out)
+
+
 def format_identification(ident: Identification) -> str:
     """The parameters with their intervals, as ``pacro identify`` prints them."""
     units = {"damping": "N m s/rad", "coulomb": "N m", "armature": "kg m^2", "offset": "N m"}
