@@ -79,10 +79,10 @@ def run_sim(cmd: str, folder: Path) -> dict:
 
 
 def per_sample_rate(t: np.ndarray, tau: np.ndarray) -> list[float]:
-    """Mean |delta tau| per 8 ms sample (the simulation's torques sampled like the rig's)."""
-    grid = np.arange(t[0], t[-1], SAMPLE)
-    sampled = np.column_stack([np.interp(grid, t, tau[:, j]) for j in range(tau.shape[1])])
-    return np.abs(np.diff(sampled, axis=0)).mean(axis=0).tolist()
+    """Mean |delta tau| per 8 ms: a simulation's torques taken every 8 ms, as the rig sent them
+    (the real log's rate is per logged sample, as the lab published it)."""
+    step = max(1, int(round(SAMPLE / float(t[1] - t[0]))))
+    return np.abs(np.diff(tau[::step], axis=0)).mean(axis=0).tolist()
 
 
 def open_loop_divergence(log, run, friction: str, limit: float = 0.05) -> float:
@@ -202,6 +202,32 @@ def main() -> None:
     print(f"wrote {OUT / 'README.md'}")
 
 
+FIGURES_MISSED = ("not met: both are 100x the published figures, as the lab's script itself "
+                  "gives (explained below)")
+
+
+def goal_lines(hold, track, sims, tests) -> list[str]:
+    pub = hold.lab_figures["published"]
+    within = [abs(hold.lab_figures["hold_m"] / pub["hold"] - 1) <= 0.05,
+              abs(track.lab_figures["tracking_m"] / pub["tracking"] - 1) <= 0.05]
+    base, mine = tests["none"]["hold"][0], tests["params.json"]["hold"][0]
+    rows = ["| goal | figure | verdict |", "|---|---|---|",
+            f"| the lab's two figures within 5 % | hold {hold.lab_figures['hold_m']:.4e} m, "
+            f"tracking {track.lab_figures['tracking_m']:.4e} m, against {pub['hold']:.4e} and "
+            f"{pub['tracking']:.4e} m | {'met' if all(within) else FIGURES_MISSED} |",
+            f"| identified model: held-out RMS residual 2x below the default model's | "
+            f"{base:.3g} -> {mine:.3g} N m ({base / mine:.2f}x) | "
+            f"{'met' if base / mine >= 2 else 'not met: sticking joints (below)'} |"]
+    for ctl in CONTROLLERS:
+        m = sims["tracking", ctl]["summary"]
+        err = m["run_position_error_m"]
+        verdict = ("fell" if m["fell"] else "met, and the stretch (< 3.63e-3 m)" if err < 3.633e-3
+                   else "met" if err < 3.227e-2 else "not met")  # fmt: skip
+        rows.append(f"| simulated tracking of the lab's eight below the real LQR's 3.23e-2 m, "
+                    f"{ctl} | {err:.3g} m | {verdict} |")
+    return rows
+
+
 def _row(name: str, err, run_err, tilt, ranges, rates) -> str:
     rng = " / ".join(f"{lo:.3g}..{hi:.3g}" for lo, hi in ranges)
     return (f"| {name} | {err:.4g} | {run_err:.4g} | {tilt:.3g} | {rng} | "
@@ -219,6 +245,8 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         "The lab's logs (`shared/data/lab-real-wam`, CC BY 4.0, Wolf, Klink, Ploeger, TU "
         "Darmstadt 2023) read by `pacro log import`, checked with `pacro validate-log`, "
         "identified with `pacro identify`, and the same tasks simulated under `--rig lab`.", "",
+        "## Goals", "",
+        *goal_lines(hold, track, sims, tests), "",
         "## The lab's two figures", "",
         "| figure | published | pacro, computed the lab's way | pacro's own figure |",
         "|---|---|---|---|",
@@ -267,8 +295,7 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
                   "torque range J1..J4 [N m] | mean abs delta tau per 8 ms J1..J4 [N m] |",
                   "|---|---|---|---|---|---|",
                   _row("real (lab's LQR)", real.position_error_m, real.run_position_error_m,
-                       real.angle_error_deg, real.torque_range_nm,
-                       per_sample_rate(real.record.t, real.record.tau))]  # fmt: skip
+                       real.angle_error_deg, real.torque_range_nm, real.torque_rate_nm)]
         for ctl in CONTROLLERS:
             s = sims[task, ctl]
             m = s["summary"]
