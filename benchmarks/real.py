@@ -284,10 +284,10 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         "Simulated under `--rig lab` with the rig's pendulum (hinges to tip 0.4675 m, 0.103 kg) "
         "and `params.json` (`--friction`: damping, Coulomb friction and armature in the plant, "
         "the armature also in the planner's model, which cannot take friction), from each "
-        "log's first sample. Real figures over the "
-        "task's window (hold: the whole log; tracking: while the reference plays), simulated "
-        "ones over the whole run; torque rates per 8 ms sample (the rig's control period) for "
-        "both.", "",
+        "log's first sample. The tip error is over each run's window: the real hold's whole "
+        "log, the real tracking while the reference plays, a simulated hold's last 0.6 s (as "
+        "every setpoint) and a simulated tracking's whole run. Torque rates: per logged sample "
+        "(about 8 ms) for the real runs, every 8 ms for the simulated ones.", "",
     ]  # fmt: skip
     for task, real in (("hold", hold), ("tracking", track)):
         lines += [f"### {task}", "",
@@ -338,7 +338,7 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
               "Where the held-out residual stays: the hold's samples split by whether the "
               "joint moves (|v| > 0.05 rad/s) or sticks. A sticking joint's torque can be "
               "anything within its static friction, which no function of the velocity "
-              "tells; a hold is mostly sticking.", "",
+              "tells.", "",
               "| joint | share moving | moving: none -> params.json [N m] | "
               "still: none -> params.json [N m] |", "|---|---|---|---|"]
     for j in range(4):
