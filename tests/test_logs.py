@@ -441,3 +441,18 @@ def test_log_commands_reject_bad_input_in_one_line(tmp_path, monkeypatch, args, 
     assert result.exit_code == 2, result.output
     assert message in result.output and "Traceback" not in result.output
     assert not any(tmp_path.iterdir())
+
+
+def test_estimator_takes_an_identified_params_file(tmp_path):
+    from pacro.control import SensingSettings
+    from pacro.control.observer import EstimatedSensing
+
+    path = tmp_path / "p.json"
+    path.write_text(dumps(JointParams(damping=(1.5, 1.0, 0.5, 0.25), coulomb=(1.0, 0.8, 0.4, 0.2))))
+    sensing = SensingSettings(markers=4, estimator_friction=str(path))
+    model = load_pinocchio(replace(LogModel().params(), markers=(0.4, 0.6, 0.8, 1.0)))
+    chain = EstimatedSensing(sensing, model, model.nq, 0.002)
+    assert tuple(chain.filter.s.damping) == (1.5, 1.0, 0.5, 0.25)
+    assert tuple(chain.filter.s.coulomb) == (1.0, 0.8, 0.4, 0.2)
+    with pytest.raises(UnknownNameError, match="PARAMS.json"):
+        SensingSettings(markers=4, estimator_friction="sticky")

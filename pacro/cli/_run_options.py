@@ -52,7 +52,7 @@ assert set(EXTRA_FIELDS) == set(EXTRA_NAMES)
 
 def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Model options (planner and plant alike), plant mismatch, sensing, delay and pushes."""
-    from ..models import FRICTIONS, TORQUE_LIMITS
+    from ..models import TORQUE_LIMITS
 
     opts = [
         click.option("--pendulum-length", type=_FLOAT, default=None, help="Pendulum length [m]."),
@@ -105,9 +105,9 @@ def plant_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      default=None,
                      help="State estimator: ekf, luenberger (the lab's) or none [default: ekf "
                           "with markers, else none]."),
-        click.option("--estimator-friction", type=click.Choice(FRICTIONS), default=None,
-                     help="Joint friction the EKF models (the planner never does) "
-                          "[default: none]."),
+        click.option("--estimator-friction", default=None, metavar="NAME|PARAMS.json",
+                     help="Joint friction the EKF models (the planner never does): none, "
+                          "identified or a pacro identify file [default: none]."),
         click.option("--compensation/--no-compensation", "compensate_disturbance",
                      default=True, show_default=True,
                      help="With an estimator: subtract the torque it says acts beside the "

@@ -21,6 +21,7 @@ from ..estimation import (
     LuenbergerObserver,
     LuenbergerSettings,
 )
+from ..models.joint_params import is_params_file, read_joint_params
 from ..models.wam import IDENTIFIED_FRICTION
 from .mocap import MotionCapture
 from .plant import SensingSettings, Sensor
@@ -69,6 +70,9 @@ class EstimatedSensing:
         if sensing.estimator_friction == "identified":
             friction = {"damping": IDENTIFIED_FRICTION["damping"],
                         "coulomb": IDENTIFIED_FRICTION["coulomb"]}  # fmt: skip
+        elif is_params_file(sensing.estimator_friction):  # a pacro identify file
+            jp = read_joint_params(sensing.estimator_friction)
+            friction = {"damping": jp.damping, "coulomb": jp.coulomb}
         if sensing.resolved_estimator == "luenberger":
             self.filter = LuenbergerObserver(model, LuenbergerSettings(**friction), dt=dt)
         else:

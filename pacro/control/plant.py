@@ -14,7 +14,7 @@ import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
-from ..models import FRICTIONS, ModelOptions, WamParams
+from ..models import ModelOptions, WamParams
 from ..models.options import check_friction_name
 
 PUSH_BODIES: tuple[str, ...] = ("tip", "forearm")
@@ -103,9 +103,9 @@ class SensingSettings:
         marker_dropout: Probability a marker is missing from a frame [-].
         estimator: ``ekf``, ``luenberger`` (the lab's) or ``none`` (``None``: ``ekf`` with
             markers, else ``none``).
-        estimator_friction: Joint friction the EKF models (``none`` or ``identified``, the
-            lab's damping and smoothed Coulomb friction; ``None``: none). The planner never
-            models it.
+        estimator_friction: Joint friction the EKF models (``none``, ``identified``: the lab's
+            damping and smoothed Coulomb friction, or a ``pacro identify`` file: its damping
+            and Coulomb friction; ``None``: none). The planner never models it.
         compensate_disturbance: What the estimator says acts on the arm beside the command
             (the EKF: its torque disturbance minus the friction it models) is subtracted from
             every command: integral action against friction or a torque bias. The lab's
@@ -129,8 +129,7 @@ class SensingSettings:
     def __post_init__(self) -> None:
         if self.estimator is not None and self.estimator not in ESTIMATORS:
             raise UnknownNameError("estimator", self.estimator, ESTIMATORS)
-        if self.estimator_friction is not None and self.estimator_friction not in FRICTIONS:
-            raise UnknownNameError("estimator friction", self.estimator_friction, FRICTIONS)
+        check_friction_name(self.estimator_friction, "estimator friction")
         _finite("marker_noise", self.marker_noise, 0.0)
         if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
             raise ParameterError("marker_dropout", self.marker_dropout, "in [0, 1)")
