@@ -239,6 +239,10 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
     from pacro.logs.identify import BLOCK_S, BOOTSTRAP
 
     pub = hold.lab_figures["published"]
+    q = hold.log.q
+    drift = " / ".join(f"{v:.3f}" for v in q.std(axis=0)) + " rad"
+    corr13 = float(np.corrcoef(q[:, 0], q[:, 2])[0, 1])
+    pivot_std = " / ".join(f"{v:.3f}" for v in hold.record.pivot.std(axis=0))
     lines = [
         "<!-- produced by `python benchmarks/real.py` -->", "",
         "# The real WAM's logs beside pacro's simulation", "",
@@ -279,7 +283,9 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         "acceleration follows g x the pole's lean on the same axes (table below). Without them "
         "it does not, and the naive tip wanders: that was the puzzle. The tip does wander on "
         f"the rig: the hold's real tip error is {hold.run_position_error_m:.3g} m because the "
-        "arm drifts (J1 and J3 move together by 0.05 rad), with the pole balanced.", "",
+        f"arm drifts (joint std J1..J4 {drift}; J1 and J3 correlate {corr13:.2f}) and its tip "
+        f"with it (pivot std x, y, z {pivot_std} m), with the pole balanced (mean tilt "
+        f"{hold.run_angle_error_deg:.2f} deg).", "",
         "## Real beside simulated", "",
         "Simulated under `--rig lab` with the rig's pendulum (hinges to tip 0.4675 m, 0.103 kg) "
         "and `params.json` (`--friction`: damping, Coulomb friction and armature in the plant, "
