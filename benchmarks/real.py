@@ -39,6 +39,8 @@ HOLD = DATA / "stabilization" / "achieved_trajectory_vid1.npz"
 TRACK = DATA / "tracking" / "achieved_trajectory_looped.npz"
 REF = DATA / "tracking" / "eight_trajectories.npz"
 CONTROLLERS = ("pmpc", "mpc", "lqr")
+NOISY = "lqr-1cm"  # the LQR again with the rig's expected marker error (rig.md: up to 1 cm)
+RUNS = (*CONTROLLERS, NOISY)
 SAMPLE = 0.008  # the rig's control period: torque rates are per 8 ms sample [s]
 PENDULUM = (f"--pendulum-length {LAB_PENDULUM['pendulum_length']} --pendulum-mass "
             f"{LAB_PENDULUM['pendulum_mass']} --pendulum-radius {LAB_PENDULUM['pendulum_radius']}")
@@ -63,6 +65,8 @@ def sim_commands(params: Path) -> dict[tuple[str, str], str]:
         cmds["tracking", ctl] = (f"pacro run-trajectory --reference {rel(REF)} --format lab-wam "
                                  f"--loops 4 {common} --controller {ctl} "
                                  f"--start-from {rel(TRACK)}")
+    for task in ("hold", "tracking"):
+        cmds[task, NOISY] = cmds[task, "lqr"] + " --marker-noise 0.01"
     return cmds
 
 
@@ -293,7 +297,9 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         "log's first sample. The tip error is over each run's window: the real hold's whole "
         "log, the real tracking while the reference plays, a simulated hold's last 0.6 s (as "
         "every setpoint) and a simulated tracking's whole run. Torque rates: per logged sample "
-        "(about 8 ms) for the real runs, every 8 ms for the simulated ones.", "",
+        "(about 8 ms) for the real runs, every 8 ms for the simulated ones. The last row of "
+        "each table runs the LQR again with 1 cm of marker noise, the error the lab expected "
+        "on the real system (the preset has its simulations' 1 mm).", "",
     ]  # fmt: skip
     for task, real in (("hold", hold), ("tracking", track)):
         lines += [f"### {task}", "",
@@ -302,18 +308,19 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
                   "|---|---|---|---|---|---|",
                   _row("real (lab's LQR)", real.position_error_m, real.run_position_error_m,
                        real.angle_error_deg, real.torque_range_nm, real.torque_rate_nm)]
-        for ctl in CONTROLLERS:
+        for ctl in RUNS:
             s = sims[task, ctl]
             m = s["summary"]
             tau = s["tau"]
             status = " (fell)" if m["fell"] else ""
-            lines.append(_row(f"sim {ctl}{status}", m["position_error_m"],
+            label = "lqr, 1 cm marker noise" if ctl == NOISY else ctl
+            lines.append(_row(f"sim {label}{status}", m["position_error_m"],
                               m["run_position_error_m"], float(np.mean(s["angle_deg"])),
                               list(zip(tau.min(axis=0), tau.max(axis=0), strict=True)),
                               per_sample_rate(s["t"], tau)))  # fmt: skip
         names = plot_task(task, real, {c: sims[task, c] for c in CONTROLLERS})
         lines += ["", *[f"![{n}]({n})" for n in names], "", "Commands:", "",
-                  *[f"- `{cmds[task, c]}`" for c in CONTROLLERS], ""]  # fmt: skip
+                  *[f"- `{cmds[task, c]}`" for c in RUNS], ""]  # fmt: skip
     lines += ["## The model against the arm (`pacro validate-log`)", "",
               "RMS of logged - model torque per joint [N m]; 4 Hz zero-lag low-pass.", "",
               "| log | friction in the model | J1 | J2 | J3 | J4 | all | gravity in the logged "
