@@ -198,11 +198,15 @@ def main() -> None:
         futures = {key: pool.submit(run_sim, cmd, runs / f"{key[0]}_{key[1]}")
                    for key, cmd in cmds.items()}  # fmt: skip
         sims = {key: f.result() for key, f in futures.items()}
+    from pacro.logs import check_corrections
+
+    corrections = check_corrections([track_log])
     diverge = {task: open_loop_divergence(log, run, str(params)) for task, log, run in
                (("hold", hold_log, hold), ("tracking", track_log, track))}  # fmt: skip
     split = {name: residual_by_motion(hold_log, fr) for name, fr in
              (("none", "none"), ("params.json", ident.params))}  # fmt: skip
-    write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params, split, diverge)
+    write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params, split, diverge,
+               corrections)  # fmt: skip
     print(f"wrote {OUT / 'README.md'}")
 
 
@@ -239,7 +243,8 @@ def _row(name: str, err, run_err, tilt, ranges, rates) -> str:
 
 
 def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params, split,
-               diverge) -> None:  # fmt: skip
+               diverge, corrections) -> None:  # fmt: skip
+    from pacro.logs.corrections import format_corrections
     from pacro.logs.identify import BLOCK_S, BOOTSTRAP
 
     pub = hold.lab_figures["published"]
@@ -358,6 +363,9 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         (mn, sn, share), (mp, sp, _) = split["none"][j], split["params.json"][j]
         lines.append(f"| J{j + 1} | {share:.2f} | {mn:.3g} -> {mp:.3g} ({mn / mp:.2f}x) | "
                      f"{sn:.3g} -> {sp:.3g} ({sn / sp:.2f}x) |")
+    lines += ["", "A mount or payload correction (`pacro identify --corrections`: a base tilt "
+              "and a wrist payload beside the joint parameters, 5-fold block cross-validation): "
+              + format_corrections(corrections) + ".", ""]
     lines += ["", "Why a regression on the logged motion and not a rollout fit (`mujoco.sysid`): "
               "fed the logged torques open loop from the log's first sample, MuJoCo with "
               "`params.json` puts the tip 5 cm from the logged one after "

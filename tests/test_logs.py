@@ -252,13 +252,15 @@ def test_import_checks_the_reference_before_work(tmp_path):
 TRUE = JointParams(damping=(1.0, 0.8, 0.6, 0.3), armature=(0.1, 0.08, 0.05, 0.02))
 
 
-def _simulated_log(tmp_path, seconds: float = 14.0) -> Path:
+def _simulated_log(tmp_path, seconds: float = 14.0, tilt_x: float = 0.0) -> Path:
     """A lab-wam log of MuJoCo's arm with known damping and armature (no Coulomb friction),
-    its pendulum held near upright by a hinge spring (the arm's torques are exact anyway)."""
+    its pendulum held near upright by a hinge spring (the arm's torques are exact anyway);
+    ``tilt_x`` turns the base about x (gravity gains -9.81 sin(tilt) along y) [rad]."""
     model = LogModel()
     params = replace(model.params(), damping=TRUE.damping, armature=TRUE.armature)
     m = load_mujoco(params)
     m.jnt_stiffness[4:] = 20.0
+    m.opt.gravity[:] = (0.0, -9.81 * math.sin(tilt_x), -9.81 * math.cos(tilt_x))
     d = mujoco.MjData(m)
     q0 = np.array([0.0, -1.3, 0.0, 1.3, 0.0, 0.0])
     d.qpos[:] = q0
@@ -277,7 +279,7 @@ def _simulated_log(tmp_path, seconds: float = 14.0) -> Path:
             rows.append((t, d.qpos[:4].copy(), d.qvel[:4].copy(), d.ctrl.copy(), unit))
         mujoco.mj_step(m, d)
     t, q, v, tau, dirs = (np.array(x) for x in zip(*rows, strict=True))
-    return _lab_file(tmp_path / "sim.npz", t, q, v, tau, dirs)
+    return _lab_file(tmp_path / f"sim_{tilt_x:g}.npz", t, q, v, tau, dirs)
 
 
 @pytest.fixture(scope="module")
@@ -342,11 +344,12 @@ def test_lean_follows_the_pivot_only_in_the_right_frames():
 def test_identify_cli_writes_params_that_run_options_accept(tmp_path):
     out = tmp_path / "p.json"
     result = CliRunner().invoke(main, ["identify", str(TRACK), "--test", str(HOLD), "--out",
-                                       str(out)])  # fmt: skip
+                                       str(out), "--corrections"])  # fmt: skip
     assert result.exit_code == 0, result.output
-    assert "below the default" in result.output
+    assert "below the default" in result.output and "corrections: base tilt" in result.output
     doc = json.loads(out.read_text())
     assert doc["format"] == "pacro-joint-params" and str(HOLD) in doc["tests"]
+    assert set(doc["corrections"]) == {"tilt_rad", "payload_kg", "cv_rms_nm", "supported"}
     result = CliRunner().invoke(main, ["validate-log", str(HOLD), "--friction", str(out)])
     assert result.exit_code == 0, result.output and "include gravity" in result.output
     result = CliRunner().invoke(main, ["run-setpoint", "--plant-friction", str(out),
@@ -456,3 +459,16 @@ def test_estimator_takes_an_identified_params_file(tmp_path):
     assert tuple(chain.filter.s.coulomb) == (1.0, 0.8, 0.4, 0.2)
     with pytest.raises(UnknownNameError, match="PARAMS.json"):
         SensingSettings(markers=4, estimator_friction="sticky")
+
+
+def test_corrections_find_a_tilted_base_and_reject_a_level_one(sim_log, tmp_path):
+    from pacro.logs.corrections import check_corrections
+
+    level = check_corrections([sim_log])
+    assert not level.supported
+    assert max(abs(a) for a in level.tilt_rad) < math.radians(0.1)
+    tilted = check_corrections([read_log(_simulated_log(tmp_path, tilt_x=math.radians(2.0)))])
+    assert tilted.supported
+    assert math.degrees(tilted.tilt_rad[0]) == pytest.approx(2.0, abs=0.1)
+    assert abs(math.degrees(tilted.tilt_rad[1])) < 0.1
+    assert abs(tilted.payload_kg) < 0.05

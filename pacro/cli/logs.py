@@ -134,13 +134,17 @@ def validate_log(log_file: Path, fmt: str, frictions: tuple[str, ...], cutoff: f
               help="Held-out log to test the fit on (repeatable).")
 @click.option("--cutoff", type=float, default=4.0, show_default=True,
               help="Zero-lag low-pass cutoff of the signals [Hz].")
+@click.option("--corrections", is_flag=True,
+              help="Also fit a base tilt and a wrist payload, cross-validated (recorded, not "
+                   "applied).")
 @_model_options
 @click.option("--out", "out_file", type=click.Path(dir_okay=False, path_type=Path),
               required=True, help="PARAMS.json to write (--friction / --plant-friction read it).")
 @_handle_errors
 def identify_command(log_files: tuple[Path, ...], fmt: str, test_files: tuple[Path, ...],
-                     cutoff: float, configuration: str, pendulum_length: float,
-                     pendulum_mass: float, out_file: Path) -> None:  # fmt: skip
+                     cutoff: float, corrections: bool, configuration: str,
+                     pendulum_length: float, pendulum_mass: float,
+                     out_file: Path) -> None:  # fmt: skip
     """Fit per-joint viscous and Coulomb friction, armature and torque offset to logs."""
     from .._io import check_writable_file, write_atomic
     from ..logs import read_log
@@ -167,5 +171,14 @@ def identify_command(log_files: tuple[Path, ...], fmt: str, test_files: tuple[Pa
             f"{k} {v['rms_nm']:.3g}" for k, v in rows.items())
             + f" N m; {base / mine:.2f}x below the default")  # fmt: skip
         figures[log.path] = {**rows, "ratio_default_over_these": base / mine}
-    write_atomic(out_file, ident.document(tests=figures))
+    extra = {}
+    if corrections:
+        from dataclasses import asdict
+
+        from ..logs.corrections import check_corrections, format_corrections
+
+        found = check_corrections(fits, model, cutoff)
+        click.echo(format_corrections(found))
+        extra = {"corrections": asdict(found)}
+    write_atomic(out_file, ident.document(tests=figures, **extra))
     click.echo(f"wrote {out_file}")

@@ -13,6 +13,9 @@ import os
 from ..exceptions import UnknownNameError
 from . import lab_wam, pacro_log
 from ._base import RobotLog
+from .corrections import Corrections, check_corrections
+from .dynamics import DynamicsComparison, compare
+from .identify import Identification, identify, residual_rms
 from .measure import (
     LAB_PUBLISHED,
     ImportSettings,
@@ -43,14 +46,21 @@ def read_log(path: str | os.PathLike, format: str = "lab-wam") -> RobotLog:  # n
 __all__ = [
     "FORMATS",
     "LAB_PUBLISHED",
+    "Corrections",
+    "DynamicsComparison",
+    "Identification",
     "ImportSettings",
     "LogKinematics",
     "LogModel",
     "LogRun",
     "RobotLog",
+    "check_corrections",
+    "compare",
     "estimate_start",
     "format_log_run",
+    "identify",
     "measure_log",
     "read_log",
+    "residual_rms",
     "save_log_run",
 ]

@@ -50,14 +50,14 @@ class Identification:
     blocks: int
     cutoff_hz: float
 
-    def document(self, tests: dict | None = None) -> str:
-        """The ``PARAMS.json`` text (with the intervals, the fit and ``tests``)."""
+    def document(self, tests: dict | None = None, **extra: object) -> str:
+        """The ``PARAMS.json`` text (with the intervals, the fit, ``tests`` and ``extra``)."""
         return dumps(self.params, ci95={k: [list(r) for r in v] for k, v in self.ci95.items()},
                      fit={"logs": list(self.fit_logs), "rms_residual_nm": list(self.fit_rms_nm),
                           "bootstrap_blocks": self.blocks,
                           "cutoff_hz": self.cutoff_hz,
                           "model": f"b v + c tanh(v / {COULOMB_VELOCITY:g}) + J a + o"},
-                     tests=tests or {})  # fmt: skip
+                     tests=tests or {}, **extra)  # fmt: skip
 
 
 def _regressors(s: Signals, j: int) -> np.ndarray:

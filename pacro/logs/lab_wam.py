@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import os
 
+from ..exceptions import LogFileError
 from ..models import get_conventions
 from ._base import RobotLog, build_log, npz_arrays
 
@@ -26,8 +27,6 @@ def read(path: str | os.PathLike) -> RobotLog:
     a = npz_arrays(path, ("ts", "pos", "vel", "torques"))
     pos = a["pos"]
     if pos.ndim != 2 or pos.shape[1] != 7:
-        from ..exceptions import LogFileError
-
         raise LogFileError(path, f"'pos' must be n x 7 (4 joints, then the pole's direction), "
                                  f"got shape {pos.shape}")  # fmt: skip
     return build_log(path, NAME, get_conventions(NAME), a["ts"], pos[:, :4], a["vel"],
