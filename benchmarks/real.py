@@ -363,10 +363,10 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         (mn, sn, share), (mp, sp, _) = split["none"][j], split["params.json"][j]
         lines.append(f"| J{j + 1} | {share:.2f} | {mn:.3g} -> {mp:.3g} ({mn / mp:.2f}x) | "
                      f"{sn:.3g} -> {sp:.3g} ({sn / sp:.2f}x) |")
-    lines += ["", "A mount or payload correction (`pacro identify --corrections`: a base tilt "
-              "and a wrist payload beside the joint parameters, 5-fold block cross-validation): "
-              + format_corrections(corrections) + ".", ""]
-    lines += ["", "Why a regression on the logged motion and not a rollout fit (`mujoco.sysid`): "
+    lines += ["A mount or payload correction (`pacro identify --corrections`: a base tilt and "
+              "a wrist payload beside the joint parameters, 5-fold block cross-validation), "
+              + format_corrections(corrections).removeprefix("corrections: ") + ".", ""]
+    lines += ["Why a regression on the logged motion and not a rollout fit (`mujoco.sysid`): "
               "fed the logged torques open loop from the log's first sample, MuJoCo with "
               "`params.json` puts the tip 5 cm from the logged one after "
               f"{diverge['hold']:.2f} s (hold) and {diverge['tracking']:.2f} s (tracking); the "
