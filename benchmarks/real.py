@@ -124,8 +124,6 @@ def plot_task(task: str, real, sims: dict) -> list[str]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from pacro._io import write_atomic as _w
-
     names = []
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.8))
     rec = real.record
@@ -155,7 +153,6 @@ def plot_task(task: str, real, sims: dict) -> list[str]:
     fig.suptitle(f"{task}: arm torques (pacro's joint convention)")
     fig.tight_layout()
     names.append(_save(fig, f"{task}_torques"))
-    del _w
     return names
 
 

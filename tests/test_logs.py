@@ -429,6 +429,14 @@ def test_pacro_format_with_a_rows_reference(tmp_path):
     inside = (run.record.t >= 2.0) & (run.record.t <= 2.0 + ref[-1, 0])
     expected = np.abs(np.interp(run.record.t[inside] - 2.0, ref[:, 0], ref[:, 1])).mean()
     assert run.position_error_m == pytest.approx(expected, rel=1e-6)
+    # Played as often as the log holds: twice, the second play from 5 s (375 samples of 8 ms).
+    looped = measure_log(read_log(tmp_path / "log.npz", "pacro"),
+                         ImportSettings(reference=str(tmp_path / "ref.csv"), reference_start=2.0))
+    assert looped.loops == 2
+    k = int(np.searchsorted(looped.record.t, 5.5))
+    u = looped.record.t[k] - 5.0
+    np.testing.assert_allclose(looped.record.tip_target[k] - looped.nominal_tip,
+                               [0.05 * np.sin(u), 0.0, 0.0], atol=1e-6)
 
 
 @pytest.mark.parametrize("args, message", [

@@ -21,8 +21,7 @@ from ..estimation import (
     LuenbergerObserver,
     LuenbergerSettings,
 )
-from ..models.joint_params import is_params_file, read_joint_params
-from ..models.wam import IDENTIFIED_FRICTION
+from ..models.options import friction_params
 from .mocap import MotionCapture
 from .plant import SensingSettings, Sensor
 
@@ -67,11 +66,8 @@ class EstimatedSensing:
                                     - data.oMi[hinge].translation))  # fmt: skip
         self.mocap = MotionCapture(sensing.mocap(), model, dt)
         friction = {}
-        if sensing.estimator_friction == "identified":
-            friction = {"damping": IDENTIFIED_FRICTION["damping"],
-                        "coulomb": IDENTIFIED_FRICTION["coulomb"]}  # fmt: skip
-        elif is_params_file(sensing.estimator_friction):  # a pacro identify file
-            jp = read_joint_params(sensing.estimator_friction)
+        if sensing.estimator_friction not in (None, "none"):
+            jp = friction_params(sensing.estimator_friction)
             friction = {"damping": jp.damping, "coulomb": jp.coulomb}
         if sensing.resolved_estimator == "luenberger":
             self.filter = LuenbergerObserver(model, LuenbergerSettings(**friction), dt=dt)

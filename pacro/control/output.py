@@ -32,6 +32,19 @@ def _finite(obj):
     return obj
 
 
+def write_summary(path: Path, summary: dict) -> None:
+    """``summary`` as JSON, atomically (numpy values as numbers, NaN and inf as null)."""
+    data = _finite(json.loads(json.dumps(summary, default=_json_default)))
+    write_atomic(path, json.dumps(data, indent=2) + "\n")
+
+
+def write_arrays(path: Path, arrays: dict[str, np.ndarray]) -> None:
+    """``arrays`` as a compressed ``.npz``, atomically."""
+    buffer = io.BytesIO()
+    np.savez_compressed(buffer, **arrays)
+    write_atomic(path, buffer.getvalue())
+
+
 def save_run(result: RunResult, out_dir: str | Path, plots: bool = True,
              host_probe_ms: float | None = None) -> list[Path]:  # fmt: skip
     """Write ``summary.json``, ``run.npz`` and (optionally) the plots into ``out_dir``.
@@ -52,10 +65,8 @@ def save_run(result: RunResult, out_dir: str | Path, plots: bool = True,
     """
     out = Path(out_dir)
     rec = result.record
-    summary = _finite(json.loads(json.dumps({**result.summary(), "host_probe_ms": host_probe_ms},
-                                            default=_json_default)))  # fmt: skip
     written = [out / "summary.json", out / "run.npz"]
-    write_atomic(written[0], json.dumps(summary, indent=2) + "\n")
+    write_summary(written[0], {**result.summary(), "host_probe_ms": host_probe_ms})
     arrays = {
         "t": rec.t, "q": rec.q, "v": rec.v, "tau": rec.tau, "tip": rec.tip,
         "tip_target": rec.tip_target, "angle_deg": rec.angle_deg, "pivot": rec.pivot,
@@ -67,9 +78,7 @@ def save_run(result: RunResult, out_dir: str | Path, plots: bool = True,
     if result.preplan is not None:
         arrays["preplan_tip"] = result.preplan.tip.p
         arrays["preplan_angle_deg"] = result.preplan.angle_deg
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, **arrays)
-    write_atomic(written[1], buffer.getvalue())
+    write_arrays(written[1], arrays)
     if plots and rec.t.size:
         from .plots import plot_run
 

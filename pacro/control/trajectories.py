@@ -281,14 +281,15 @@ def load_reference(path: str | Path, fmt: str = "lab-wam", loops: int = 4
     """Read a reference of tip offsets from the initial tip, in pacro's world frame.
 
     ``lab-wam``: array ``pos`` of shape (N, K, 3) (or (N, 3)), offsets of the tip from its start
-    in the lab's world frame every 8 ms; column 0 is used, played ``loops`` times in a row as
-    on the rig (the lab's script tiles it 4 times), and turned into pacro's world
-    (:data:`pacro.models.CONVENTIONS` ``["lab-wam"]``). ``rows``: as :func:`load_trajectory`.
+    in the lab's world frame every 8 ms; column 0 is used and turned into pacro's world
+    (:data:`pacro.models.CONVENTIONS` ``["lab-wam"]``). ``rows``: as :func:`load_trajectory`,
+    resampled to 8 ms. Either is played ``loops`` times in a row, as on the rig (the lab's
+    script tiles its reference 4 times).
 
     Args:
         path: The file.
         fmt: One of :data:`REFERENCE_FORMATS`.
-        loops: How many times the reference is played (``lab-wam``).
+        loops: How many times the reference is played.
 
     Returns:
         (t from 0 [s], offsets N x 3 [m]).
@@ -298,16 +299,23 @@ def load_reference(path: str | Path, fmt: str = "lab-wam", loops: int = 4
         TrajectoryFileError: Missing file, no ``pos`` array, wrong shape, NaN.
     """
     from ..exceptions import UnknownNameError
-    from ..models import get_conventions
 
     if fmt not in REFERENCE_FORMATS:
         raise UnknownNameError("reference format", fmt, REFERENCE_FORMATS)
     if not (isinstance(loops, int) and loops >= 1):
         raise TrajectoryFileError(str(path), f"loops must be an integer >= 1, got {loops!r}")
     path = Path(path)
+    one = _read_reference(path, fmt)
+    offsets = np.tile(one, (loops, 1))
+    return LAB_REFERENCE_DT * np.arange(offsets.shape[0]), offsets
+
+
+def _read_reference(path: Path, fmt: str) -> np.ndarray:
+    """One play of a reference: tip offsets every 8 ms in pacro's world (N x 3) [m]."""
+    from ..models import get_conventions
+
     if fmt == "rows":
-        tr = load_trajectory(path, np.zeros(3), LAB_REFERENCE_DT)
-        return tr.t, tr.p
+        return load_trajectory(path, np.zeros(3), LAB_REFERENCE_DT).p
     if not path.is_file():
         raise TrajectoryFileError(str(path), "no such file")
     try:
@@ -326,8 +334,7 @@ def load_reference(path: str | Path, fmt: str = "lab-wam", loops: int = 4
     bad = np.nonzero(~np.all(np.isfinite(pos), axis=1))[0]
     if bad.size:
         raise TrajectoryFileError(str(path), "NaN or infinite value", int(bad[0]) + 1)
-    offsets = get_conventions("lab-wam").vectors(np.tile(pos, (loops, 1)))
-    return LAB_REFERENCE_DT * np.arange(offsets.shape[0]), offsets
+    return get_conventions("lab-wam").vectors(pos)
 
 
 def _read_csv(path: Path) -> np.ndarray:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -106,8 +107,6 @@ def npz_arrays(path: str, names: tuple[str, ...]) -> dict[str, np.ndarray]:
     Raises:
         LogFileError: Missing or unreadable file, or a missing array (naming those present).
     """
-    from pathlib import Path
-
     if not Path(path).is_file():
         raise LogFileError(path, "no such file")
     try:

@@ -17,9 +17,9 @@ import numpy as np
 import pinocchio as pin
 
 from ._base import RobotLog
-from .dynamics import COULOMB_VELOCITY, rigid_torques
+from .dynamics import rigid_torques
 from .dynamics import signals as log_signals
-from .identify import BLOCK_S
+from .identify import BLOCK_S, BOUNDS, joint_regressors
 from .measure import LogKinematics, LogModel
 
 FOLDS = 5
@@ -56,9 +56,7 @@ def _design(kin: LogKinematics, log: RobotLog, cutoff_hz: float):
     n = s.t.size
     x = np.zeros((4 * n, 19))
     for j in range(4):
-        v, a = s.v[:, j], s.a[:, j]
-        x[j * n:(j + 1) * n, 4 * j:4 * j + 4] = np.column_stack(
-            [v, np.tanh(v / COULOMB_VELOCITY), a, np.ones(n)])  # fmt: skip
+        x[j * n:(j + 1) * n, 4 * j:4 * j + 4] = joint_regressors(s, j)
     model, data = kin.pin_model, kin.data
     zero = np.zeros(model.nv)
     saved = model.gravity.linear.copy()
@@ -85,7 +83,7 @@ def _design(kin: LogKinematics, log: RobotLog, cutoff_hz: float):
 def _fit(x: np.ndarray, y: np.ndarray, shared: bool) -> np.ndarray:
     from scipy.optimize import lsq_linear
 
-    lower = np.tile([0.0, 0.0, 0.0, -np.inf], 4).tolist() + [-np.inf] * 3
+    lower = np.tile(BOUNDS[0], 4).tolist() + [-np.inf] * 3
     cols = slice(None) if shared else slice(0, 16)
     sol = np.zeros(19)
     sol[cols] = lsq_linear(x[:, cols], y, bounds=(np.array(lower)[cols], np.inf)).x

@@ -18,8 +18,8 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from ..models.joint_params import JointParams, is_params_file, read_joint_params
-from ..models.wam import IDENTIFIED_FRICTION
+from ..models.joint_params import JointParams
+from ..models.options import friction_params
 from ._base import RobotLog
 from .measure import LogKinematics, LogModel
 
@@ -109,14 +109,13 @@ def lean_consistency(kin: LogKinematics, s: Signals) -> tuple[np.ndarray, float]
         (M 2 x 2, R^2 of the fit).
     """
     model, data = kin.pin_model, kin.data
-    frame = model.getFrameId("pendulum_base")
+    base, tip = model.getFrameId("pendulum_base"), model.getFrameId("pendulum_tip")
     n = s.t.size
     pivot, lean = np.empty((n, 3)), np.empty((n, 2))
     for i in range(n):
-        pin.forwardKinematics(model, data, s.q[i])
-        pin.updateFramePlacements(model, data)
-        pivot[i] = data.oMf[frame].translation
-        d = data.oMf[model.getFrameId("pendulum_tip")].translation - pivot[i]
+        pin.framesForwardKinematics(model, data, s.q[i])
+        pivot[i] = data.oMf[base].translation
+        d = data.oMf[tip].translation - pivot[i]
         lean[i] = 9.81 * d[:2] / d[2]
     dt = float(np.median(np.diff(s.t)))
     acc = np.gradient(np.gradient(pivot[:, :2], dt, axis=0), dt, axis=0)
@@ -126,16 +125,21 @@ def lean_consistency(kin: LogKinematics, s: Signals) -> tuple[np.ndarray, float]
     return m.T, r2
 
 
-def friction_params(name: str) -> JointParams:
-    """``none``, ``identified`` (the lab's) or a ``pacro identify`` file, as joint parameters."""
-    if name == "none":
-        return JointParams()
-    if name == "identified":
-        return JointParams(damping=IDENTIFIED_FRICTION["damping"],
-                           coulomb=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
-    if is_params_file(name):
-        return read_joint_params(name)
-    raise ParameterError("friction", name, "none, identified or a PARAMS.json")
+def residuals(log: RobotLog, friction: str | JointParams, kin: LogKinematics,
+              cutoff_hz: float = 4.0
+              ) -> tuple[Signals, dict[str, np.ndarray], np.ndarray]:  # fmt: skip
+    """The signals of ``log``, the model's torque by part, and logged - model (n x 4).
+
+    Args:
+        log: The log.
+        friction: ``none``, ``identified``, a ``PARAMS.json`` or parameters.
+        kin: The model's kinematics.
+        cutoff_hz: Low-pass cutoff [Hz].
+    """
+    s = signals(log, kin, cutoff_hz)
+    params = friction if isinstance(friction, JointParams) else friction_params(friction)
+    parts = components(kin, s, params)
+    return s, parts, s.tau - sum(parts.values())
 
 
 def components(kin: LogKinematics, s: Signals, params: JointParams) -> dict[str, np.ndarray]:
@@ -220,10 +224,8 @@ def compare(log: RobotLog, model: LogModel | None = None, friction: str = "none"
     """
     model = model or LogModel()
     kin = LogKinematics(model)
-    s = signals(log, kin, cutoff_hz)
-    parts = components(kin, s, friction_params(friction))
-    predicted = sum(parts.values())
-    residual = s.tau - predicted
+    s, parts, residual = residuals(log, friction, kin, cutoff_hz)
+    predicted = s.tau - residual
     no_gravity = s.tau - (predicted - parts["gravity"])
     joints = []
     for j in range(4):

@@ -23,7 +23,7 @@ import numpy as np
 
 from ..models.joint_params import JointParams, dumps
 from ._base import RobotLog
-from .dynamics import COULOMB_VELOCITY, Signals, components, friction_params, rigid_torques
+from .dynamics import COULOMB_VELOCITY, Signals, residuals, rigid_torques
 from .dynamics import signals as log_signals
 from .measure import LogKinematics, LogModel
 
@@ -60,7 +60,8 @@ class Identification:
                      tests=tests or {}, **extra)  # fmt: skip
 
 
-def _regressors(s: Signals, j: int) -> np.ndarray:
+def joint_regressors(s: Signals, j: int) -> np.ndarray:
+    """Columns v, tanh(v / 0.05), a, 1 of joint ``j`` (damping, Coulomb, armature, offset)."""
     v, a = s.v[:, j], s.a[:, j]
     return np.column_stack([v, np.tanh(v / COULOMB_VELOCITY), a, np.ones_like(v)])
 
@@ -71,13 +72,14 @@ BLOCK_S = 2.0
 BOOTSTRAP = 200
 """Bootstrap refits."""
 
-_BOUNDS = ([0.0, 0.0, 0.0, -np.inf], [np.inf] * 4)
+BOUNDS = ([0.0, 0.0, 0.0, -np.inf], [np.inf] * 4)
+"""Bounds of the regressors' coefficients: the model takes no negative friction or armature."""
 
 
 def _fit(x: np.ndarray, y: np.ndarray) -> np.ndarray:
     from scipy.optimize import lsq_linear
 
-    return lsq_linear(x, y, bounds=_BOUNDS).x
+    return lsq_linear(x, y, bounds=BOUNDS).x
 
 
 def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: float = 4.0,
@@ -102,7 +104,7 @@ def identify(logs: list[RobotLog], model: LogModel | None = None, cutoff_hz: flo
         gravity, inertia = rigid_torques(kin, s)
         rest = s.tau - gravity - inertia
         for j in range(4):
-            xs[j].append(_regressors(s, j))
+            xs[j].append(joint_regressors(s, j))
             ys[j].append(rest[:, j])
     values = {k: [] for k in PARAMETERS}
     ci = {k: [] for k in PARAMETERS}
@@ -138,10 +140,7 @@ def residual_rms(log: RobotLog, friction: str | JointParams, model: LogModel | N
         model: The rigid model.
         cutoff_hz: Low-pass cutoff [Hz].
     """
-    kin = LogKinematics(model or LogModel())
-    s = log_signals(log, kin, cutoff_hz)
-    params = friction if isinstance(friction, JointParams) else friction_params(friction)
-    res = s.tau - sum(components(kin, s, params).values())
+    _, _, res = residuals(log, friction, LogKinematics(model or LogModel()), cutoff_hz)
     per = tuple(float(np.sqrt(np.mean(res[:, j] ** 2))) for j in range(4))
     return float(np.sqrt(np.mean(res**2))), per
 
@@ -154,10 +153,7 @@ def residual_by_motion(log: RobotLog, friction: str | JointParams, model: LogMod
     A joint moves when |v| > ``threshold``. A still joint sticks: its torque can be anything
     within its static friction, which no function of the velocity can tell.
     """
-    kin = LogKinematics(model or LogModel())
-    s = log_signals(log, kin, cutoff_hz)
-    params = friction if isinstance(friction, JointParams) else friction_params(friction)
-    res = s.tau - sum(components(kin, s, params).values())
+    s, _, res = residuals(log, friction, LogKinematics(model or LogModel()), cutoff_hz)
     out = []
     for j in range(4):
         moving = np.abs(s.v[:, j]) > threshold

@@ -2,15 +2,10 @@
 
 from __future__ import annotations
 
-import io
-import json
 import math
 from pathlib import Path
 
-import numpy as np
-
-from .._io import write_atomic
-from ..control.output import _finite, _json_default
+from ..control.output import write_arrays, write_summary
 from .measure import LogRun
 
 
@@ -29,13 +24,11 @@ def save_log_run(run: LogRun, out_dir: str | Path, plots: bool = True) -> list[P
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     rec = run.record
-    summary = _finite(json.loads(json.dumps(run.summary(), default=_json_default)))
     written = [out / "summary.json", out / "run.npz"]
-    write_atomic(written[0], json.dumps(summary, indent=2) + "\n")
-    buffer = io.BytesIO()
-    np.savez_compressed(buffer, t=rec.t, q=rec.q, v=rec.v, tau=rec.tau, tip=rec.tip,
-                        tip_target=rec.tip_target, angle_deg=rec.angle_deg, pivot=rec.pivot)
-    write_atomic(written[1], buffer.getvalue())
+    write_summary(written[0], run.summary())
+    write_arrays(written[1], {"t": rec.t, "q": rec.q, "v": rec.v, "tau": rec.tau,
+                              "tip": rec.tip, "tip_target": rec.tip_target,
+                              "angle_deg": rec.angle_deg, "pivot": rec.pivot})  # fmt: skip
     if plots:
         kind = "path" if run.kind == "tracking" else "setpoint"
         written += plot_record(rec, out, run.torque_limits, kind, tip_label="tip (real log)")

@@ -8,7 +8,7 @@ import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
-from .joint_params import is_params_file, read_joint_params
+from .joint_params import JointParams, is_params_file, read_joint_params
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
 
 FRICTIONS: tuple[str, ...] = ("none", "identified")
@@ -32,6 +32,23 @@ def check_friction_name(value: str | None, what: str) -> None:
         read_joint_params(value)
         return
     raise UnknownNameError(what, value, (*FRICTIONS, "PARAMS.json"))
+
+
+def friction_params(value: str) -> JointParams:
+    """The joint parameters a friction option names.
+
+    ``none``: zeros; ``identified``: the lab's damping and Coulomb friction; a ``pacro
+    identify`` file: all its parameters.
+
+    Raises:
+        UnknownNameError: Neither a name nor a ``.json`` path.
+        ModelFileError: A parameter file that is missing or malformed.
+    """
+    check_friction_name(value, "friction")
+    if value == "identified":
+        return JointParams(damping=IDENTIFIED_FRICTION["damping"],
+                           coulomb=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
+    return read_joint_params(value) if is_params_file(value) else JointParams()
 
 
 @dataclass(frozen=True)
@@ -84,15 +101,11 @@ class ModelOptions:
             params = replace(params, pendulum=PendulumParams(**{**pend.__dict__, **changes}))
         if self.torque_limits is not None:
             params = replace(params, torque_limits=TORQUE_LIMITS[self.torque_limits])
-        if self.friction == "identified":
-            params = replace(params, damping=IDENTIFIED_FRICTION["damping"],
-                             friction=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
-        elif self.friction == "none":
-            params = replace(params, damping=(0.0,) * 4, friction=(0.0,) * 4)
-        elif is_params_file(self.friction):
-            jp = read_joint_params(self.friction)
-            params = replace(params, damping=jp.damping, friction=jp.coulomb,
-                             armature=jp.armature)  # fmt: skip
+        if self.friction is not None:
+            jp = friction_params(self.friction)
+            params = replace(params, damping=jp.damping, friction=jp.coulomb)
+            if is_params_file(self.friction):  # a file also carries the armature
+                params = replace(params, armature=jp.armature)
         if self.armature is not None:
             params = replace(params, armature=(float(self.armature),) * 4)
         if self.markers is not None:
