@@ -3,9 +3,9 @@
 Each record is read with ``pacro.control.settings_from`` (records made before the strategies
 resolved once store the request, which is resolved again) and run; the replay reproduces the
 record when its position error, angle error and fall are identical. Writes
-``benchmarks/results/replay_records.md``.
+``benchmarks/results/replay_records.md`` (with ``--root``: ``replay_records_NAME.md``).
 
-    python benchmarks/replay_records.py [--per-folder 4] [--seed 0]
+    python benchmarks/replay_records.py [--per-folder 4] [--seed 0] [--root benchmarks/results/rig]
 """
 
 from __future__ import annotations
@@ -27,12 +27,17 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--per-folder", type=int, default=4)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--root", type=Path, default=None,
+                        help="a sweep folder, or a folder of them [default: results/experiments]")
     args = parser.parse_args()
     if args.per_folder < 1:
         parser.error("--per-folder must be >= 1")
     rng = random.Random(args.seed)
     rows = []
-    for folder in sorted(p for p in ROOT.iterdir() if (p / "records").is_dir()):
+    root = args.root or ROOT
+    folders = [root] if (root / "records").is_dir() else \
+        sorted(p for p in root.iterdir() if (p / "records").is_dir())  # fmt: skip
+    for folder in folders:
         records = sorted((folder / "records").glob("*.json"))
         for path in rng.sample(records, min(args.per_folder, len(records))):
             record = json.loads(path.read_text())
@@ -63,7 +68,8 @@ def main() -> int:
                      f"{r.get('replayed_m', '')} | {r['replay']} |")
     same = sum(r["replay"] == "identical" for r in rows)
     table = f"{same} of {len(rows)} sampled records replay identically.\n\n" + "\n".join(lines)
-    write_results("replay_records", rows, table, command.strip())
+    name = "replay_records" if args.root is None else f"replay_records_{root.resolve().name}"
+    write_results(name, rows, table, command.strip())
     return 0
 
 
