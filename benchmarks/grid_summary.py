@@ -3,7 +3,7 @@
 Run: python benchmarks/grid_summary.py [ROOT]   (default: benchmarks/results/experiments)
 
 Per folder: runs; exact state or replicas (K and the joint noise); falls, crashes, missed and
-failed runs (``pacro.control.outcome``); deadline misses per 10^4 solves; total online solver
+failed runs (``pacro.runs.outcome``); deadline misses per 10^4 solves; total online solver
 time and total wall time of the runs [s]; the sweep invocations' wall time [s]; the median host
 probe [ms]; the code fingerprint(s) of the records. Writes ``benchmarks/results/grid_summary``.
 """

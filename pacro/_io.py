@@ -9,8 +9,24 @@ from pathlib import Path
 __all__ = ["check_writable_dir", "check_writable_file", "write_atomic"]
 
 
+def _umask() -> int:
+    """The process's umask (read without changing it where Linux tells it)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    except (OSError, ValueError):
+        pass
+    mask = os.umask(0o022)  # elsewhere: set and restore
+    os.umask(mask)
+    return mask
+
+
 def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
     """Write a file through a temporary file and a rename, so it is never half-written.
+
+    The file gets the mode any new file gets (0666 less the umask), not the temporary
+    file's private 0600, so a page or a record can be served and shared.
 
     Args:
         path: The file; missing parent directories are created.
@@ -22,6 +38,7 @@ def write_atomic(path: str | os.PathLike, data: str | bytes) -> None:
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data.encode() if isinstance(data, str) else data)
+        os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

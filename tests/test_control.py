@@ -28,10 +28,10 @@ from pacro.control import (
     spiral,
     tracking_errors,
 )
-from pacro.control.metrics import solve_metrics
 from pacro.control.strategy import MAX_FAST_ITERATIONS
 from pacro.exceptions import BarrierDomainError, ParameterError, TrajectoryFileError
 from pacro.models import load_pinocchio, preset_params
+from pacro.runs.metrics import solve_metrics
 
 RNG = np.random.default_rng(1234)
 LO = (-2.6, -2.0, -np.inf, -0.9)
@@ -541,7 +541,7 @@ def test_run_refuses_unwritable_out_and_unreachable_targets_up_front(tmp_path):
 
 
 def test_torque_smoothness_metrics():
-    from pacro.control.metrics import torque_metrics
+    from pacro.runs.metrics import torque_metrics
 
     tau = np.array([[0.0, 40.0], [1.0, 40.0], [3.0, -40.0], [3.0, 10.0]])
     rate, saturation = torque_metrics(tau, np.array([150.0, 40.0]))

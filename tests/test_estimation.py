@@ -189,8 +189,9 @@ def test_computation_delay_forecasts_the_state_its_torques_act_on():
 
     task = SetpointTask("x", 0.1, -1)
     base = run(task, RunConfig(duration=1.0))
-    same = run(task, RunConfig(duration=1.0, mpc=MpcSettings(compute_delay=0)))
-    np.testing.assert_array_equal(same.record.tau, base.record.tau)
+    one = run(task, RunConfig(duration=1.0, mpc=MpcSettings(compute_delay=1)))
+    assert not np.array_equal(one.record.tau, base.record.tau)  # the delay is applied
+    assert one.outcome == "balanced"
     late = run(task, RunConfig(duration=1.0, mpc=MpcSettings(compute_delay=10)))  # 20 ms
     assert late.outcome == "balanced" and not np.array_equal(late.record.tau, base.record.tau)
     assert late.metrics.position_error_m == pytest.approx(base.metrics.position_error_m,
@@ -227,8 +228,8 @@ def test_compensation_removes_most_of_the_steady_tilt_friction_leaves():
 
 
 def test_the_pole_direction_error_is_free_of_the_hinges_parametrisation():
-    from pacro.control.metrics import estimator_metrics
     from pacro.models import get_configuration
+    from pacro.runs.metrics import estimator_metrics
 
     for name, hinge, ratio in (("rotated", 4, (0.9, 1.1)), ("human-like", 4, (0.0, 0.1))):
         m = load_pinocchio(preset_params("default", get_configuration(name).mount))

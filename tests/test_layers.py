@@ -10,11 +10,13 @@ import pacro
 ROOT = Path(pacro.__file__).parent
 LAYERS = {
     **dict.fromkeys(("exceptions", "_numbers", "_io", "_gl", "_provenance", "_dataclass_io",
-                     "__init__"), 0),
-    "models": 1, "validate": 2, "control": 2, "estimation": 2, "viz": 2,
-    "experiments": 3, "envs": 3, "logs": 3, "cli": 4,
+                     "_vocabulary", "_registry", "__init__"), 0),
+    "models": 1, "validate": 2, "estimation": 2, "runs": 2, "tasks": 2,
+    "rig": 3, "viz": 3, "logs": 3, "control": 4,
+    "experiments": 5, "envs": 5, "cli": 6,
 }  # fmt: skip
-APART = {frozenset(("validate", "control"))}  # same layer, and must not use each other
+APART = {frozenset(("validate", "runs")), frozenset(("validate", "tasks")),
+         frozenset(("validate", "estimation"))}  # same layer, and must not use each other
 
 
 def _imports(path: Path, text: str | None = None) -> set[str]:

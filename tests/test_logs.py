@@ -351,7 +351,8 @@ def test_identify_cli_writes_params_that_run_options_accept(tmp_path):
     assert doc["format"] == "pacro-joint-params" and str(HOLD) in doc["tests"]
     assert set(doc["corrections"]) == {"tilt_rad", "payload_kg", "cv_rms_nm", "supported"}
     result = CliRunner().invoke(main, ["validate-log", str(HOLD), "--friction", str(out)])
-    assert result.exit_code == 0, result.output and "include gravity" in result.output
+    assert result.exit_code == 0, result.output
+    assert "include gravity" in result.output
     result = CliRunner().invoke(main, ["run-setpoint", "--plant-friction", str(out),
                                        "--show-settings"])  # fmt: skip
     assert result.exit_code == 0, result.output
@@ -456,7 +457,7 @@ def test_log_commands_reject_bad_input_in_one_line(tmp_path, monkeypatch, args, 
 
 def test_estimator_takes_an_identified_params_file(tmp_path):
     from pacro.control import SensingSettings
-    from pacro.control.observer import EstimatedSensing
+    from pacro.rig.sensing import EstimatedSensing
 
     path = tmp_path / "p.json"
     path.write_text(dumps(JointParams(damping=(1.5, 1.0, 0.5, 0.25), coulomb=(1.0, 0.8, 0.4, 0.2))))

@@ -8,9 +8,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from pacro.cli import main
-from pacro.control.mocap import MocapSettings, MotionCapture, hinge_angles, line_direction
 from pacro.exceptions import ParameterError, UnknownNameError
-from pacro.models import get_configuration, load_pinocchio, preset_params
+from pacro.models import get_configuration, hinge_angles, load_pinocchio, preset_params
+from pacro.rig import MocapSettings, MotionCapture, line_direction
 
 
 @pytest.fixture(scope="module")

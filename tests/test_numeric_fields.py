@@ -6,13 +6,13 @@ import pytest
 
 from pacro.control import MpcSettings, RunConfig, SolveCost
 from pacro.control.barriers import LogBarrier
-from pacro.control.plant import PlantSettings, SensingSettings
 from pacro.control.preplan import PreplanSettings
 from pacro.control.problem import CostWeights, ProblemSettings
 from pacro.envs.wam import RewardWeights
 from pacro.exceptions import ParameterError
 from pacro.models import WamParams
 from pacro.models.options import ModelOptions
+from pacro.rig import PlantSettings, SensingSettings
 from pacro.validate.report import Tolerances, ValidationSettings
 
 CLASSES = [MpcSettings, SolveCost, RunConfig, ProblemSettings, CostWeights, PreplanSettings,

@@ -7,8 +7,9 @@ import pytest
 from click.testing import CliRunner
 
 from pacro.cli import main
-from pacro.control import CRASH_TILT_DEG, MISS_ERROR_M, RunConfig, SetpointTask, classify, run
+from pacro.control import RunConfig, SetpointTask, classify, run
 from pacro.experiments.outcomes import outcomes
+from pacro.runs import CRASH_TILT_DEG, MISS_ERROR_M
 
 
 @pytest.mark.parametrize(("fell", "kind", "tilt", "error", "expected"), [

@@ -148,10 +148,15 @@ def test_run_options_reach_the_run_and_its_summary(tmp_path):
         assert bad.exit_code == 2 and message in bad.output, bad.output
 
 
-def test_a_perfect_plant_is_the_old_run_bit_for_bit():
-    base = run(SetpointTask(), RunConfig(controller="mpc", duration=0.3)).metrics
-    same = run(SetpointTask(), RunConfig(controller="mpc", duration=0.3,
-                                         plant=PlantSettings(), sensing=SensingSettings(seed=9),
-                                         disturbances=Disturbances())).metrics  # fmt: skip
-    for name in ("position_error_m", "angle_error_deg", "iterations_mean", "solves"):
-        assert getattr(base, name) == getattr(same, name), name
+def test_the_noise_seed_draws_the_noise_and_only_the_noise():
+    def tau(sensing: SensingSettings) -> np.ndarray:
+        return run(SetpointTask(), RunConfig(controller="mpc", duration=0.3, plant=PlantSettings(),
+                                             sensing=sensing, disturbances=Disturbances())
+                   ).record.tau  # fmt: skip
+
+    exact = tau(SensingSettings())
+    np.testing.assert_array_equal(tau(SensingSettings(seed=9)), exact)  # nothing to draw
+    noisy = tau(SensingSettings(joint_noise=1e-5, seed=9))
+    assert not np.array_equal(noisy, exact)
+    np.testing.assert_array_equal(tau(SensingSettings(joint_noise=1e-5, seed=9)), noisy)
+    assert not np.array_equal(tau(SensingSettings(joint_noise=1e-5, seed=10)), noisy)

@@ -419,7 +419,7 @@ def test_ambiguous_joints_are_refused_naming_the_candidates():
 def test_no_mujoco_log_file_is_left_behind(tmp_path, monkeypatch):
     import mujoco
 
-    from pacro.control.simulation import route_mujoco_warnings
+    from pacro.rig import route_mujoco_warnings
 
     monkeypatch.chdir(tmp_path)
     route_mujoco_warnings()

@@ -112,8 +112,8 @@ def _run(job: dict) -> dict:
     if hasattr(os, "sched_setaffinity"):
         os.sched_setaffinity(0, {job["core"]})
     from pacro.control import CostWeights, run
-    from pacro.control.tasks import SetpointTask
     from pacro.experiments import RunSpec
+    from pacro.tasks import SetpointTask
 
     spec = RunSpec(**job["spec"])
     mpc_over, prob_over, weight_over, plan_over = job["variant"]

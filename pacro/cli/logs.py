@@ -8,12 +8,12 @@ from pathlib import Path
 import click
 
 from ._errors import _handle_errors
-
-_FORMATS = ("lab-wam", "pacro")
+from ._run_options import RegistryChoice, names_of
 
 
 def _format_option(func):
-    return click.option("--format", "fmt", type=click.Choice(_FORMATS), default="lab-wam",
+    return click.option("--format", "fmt", type=RegistryChoice(names_of("logs", "FORMATS")),
+                        default="lab-wam",
                         show_default=True, help="The log's format (pacro.logs readers).")(func)
 
 
@@ -50,7 +50,8 @@ def log_group() -> None:
 @_format_option
 @click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Reference of tip offsets from the nominal tip (a tracking log).")
-@click.option("--reference-format", type=click.Choice(("lab-wam", "rows")), default=None,
+@click.option("--reference-format", type=RegistryChoice(names_of("tasks", "REFERENCE_FORMATS")),
+              default=None,
               help="Its format [default: lab-wam for a lab-wam log, else rows (t, x, y, z)].")
 @click.option("--reference-start", type=float, default=None, metavar="S",
               help="When the reference starts in the log [s] [default: the best-fitting lag].")
@@ -75,7 +76,7 @@ def log_import(log_file: Path, fmt: str, reference: Path | None, reference_forma
                               reference_start=reference_start, loops=loops)  # fmt: skip
     log = read_log(log_file, fmt)
     if reference is not None:
-        from ..control.trajectories import load_reference
+        from ..tasks import load_reference
 
         load_reference(reference, settings.resolved_format(fmt), 1)  # before any work
     check_writable_dir(out_dir)

@@ -10,7 +10,7 @@ import click
 
 from ..models import PRESETS
 from ._errors import EXIT_FAILED, _handle_errors
-from ._run_options import plant_options, run_extras
+from ._run_options import RegistryChoice, RunCommand, names_of, run_extras, settings_params
 
 
 class _DelayType(click.ParamType):
@@ -33,8 +33,6 @@ _DELAY = _DelayType()
 
 def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the run commands."""
-    from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
-    from ..control.rig import RIG_PRESETS
     from ..models import CONFIGURATIONS
 
     opts = [
@@ -42,18 +40,22 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      default="rotated", show_default=True, help="Initial configuration."),
         click.option("--preset", type=click.Choice(PRESETS), default="default",
                      show_default=True, help="Model preset."),
-        click.option("--controller", type=click.Choice(CONTROLLERS), default="pmpc",
-                     show_default=True, help="pmpc: preplanned MPC; mpc: plain MPC."),
+        click.option("--controller", type=RegistryChoice(names_of("control", "CONTROLLERS")),
+                     default="pmpc",
+                     show_default=True,
+                     help="pmpc: preplanned MPC; mpc: plain MPC; lqr: the lab's, along the plan."),
         click.option("--horizon", type=click.IntRange(min=1), default=20, show_default=True,
                      help="MPC nodes H."),
         click.option("--factor", type=click.IntRange(min=1), default=4, show_default=True,
                      help="Integration factor f (node dt = f x 2 ms)."),
-        click.option("--strategy", type=click.Choice(STRATEGIES), default="fast",
+        click.option("--strategy", type=RegistryChoice(names_of("control", "STRATEGIES")),
+                     default="fast",
                      show_default=True, help="fast: pacro's; baseline: the report's solving."),
         click.option("--beta", type=click.FloatRange(min=0, min_open=True), default=1.0,
                      show_default=True,
                      help="PMPC: scale of the plan's tilt that bounds the online tilt."),
-        click.option("--pmpc-formulation", type=click.Choice(PMPC_FORMULATIONS),
+        click.option("--pmpc-formulation",
+                     type=RegistryChoice(names_of("control", "PMPC_FORMULATIONS")),
                      default="pacro", show_default=True,
                      help="PMPC's tilt costs: pacro (upright cost, terminal pull, barrier) or "
                           "report (only the clipped barrier at beta x the plan's tilt)."),
@@ -61,7 +63,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="Steps (2 ms) from the state a solve starts from to when its torques "
                           "act, or 'measured' (each solve's own time); meanwhile the previous "
                           "solution acts (at most (H - 1) x f)."),
-        click.option("--rig", type=click.Choice(RIG_PRESETS), default=None,
+        click.option("--rig", type=RegistryChoice(names_of("rig", "RIG_PRESETS")), default=None,
                      help="A real setup's sensing, friction and delays (lab: the lab's WAM); "
                           "options given beside it win."),
         click.option("--max-iterations", type=click.IntRange(min=1), default=None,
@@ -69,14 +71,14 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--deadline-budget/--no-deadline-budget", default=True,
                      show_default=True,
                      help="fast: cap each solve's iterations at what the solve-time model "
-                          "predicts fits in 75 %% of the control period (deterministic)."),
+                          "predicts fits in 75 % of the control period (deterministic)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time [s]."),
         click.option("--start-from", "start_log", type=click.Path(dir_okay=False, path_type=Path),
                      default=None, metavar="LOG",
                      help="Start from a real log's first sample (its joints and pendulum, in "
                           "pacro's conventions) instead of the configuration's posture."),
-        click.option("--start-format", type=click.Choice(("lab-wam", "pacro")),
+        click.option("--start-format", type=RegistryChoice(names_of("logs", "FORMATS")),
                      default="lab-wam", show_default=True, help="Format of the --start-from log."),
         click.option("--fall-angle", type=click.FloatRange(0, 180, min_open=True), default=45.0,
                      show_default=True, help="Tilt [deg] that counts as a fall."),
@@ -97,7 +99,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
     ]  # fmt: skip
     for opt in reversed(opts):
         func = opt(func)
-    return plant_options(func)
+    return func
 
 
 # Options whose change makes the strategy resolve the run again.
@@ -109,7 +111,8 @@ _RUN_LEVEL = {"configuration": "configuration", "preset": "preset", "duration": 
 
 def _run_option_names() -> set[str]:
     """Names of the options :func:`run_options` adds (the rest of a command's are its task's)."""
-    return {p.name for p in run_options(lambda **_: None).__click_params__}
+    return {p.name for p in run_options(lambda **_: None).__click_params__} | {
+        p.name for p in settings_params()}
 
 
 def _given(ctx: click.Context) -> set[str]:
@@ -147,7 +150,7 @@ def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
 
     from ..control import load_settings, resolve_run
     from ..control.replay import with_fields
-    from ._run_options import EXTRA_FIELDS
+    from ._run_options import option_fields
 
     file_task, settings = load_settings(o["settings_file"])
     if not given & task_params:
@@ -157,7 +160,7 @@ def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
         task = file_task
     changes = {field: o[opt] for opt, field in _RUN_LEVEL.items() if opt in given}
     new = run_extras(o)
-    for opt, (group, field) in EXTRA_FIELDS.items():
+    for opt, (group, field) in option_fields().items():
         if opt in given:
             current = changes.get(group, getattr(settings, group))
             changes[group] = replace(current, **{field: getattr(new[group], field)})
@@ -181,20 +184,27 @@ def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
     return task, settings
 
 
+def _preset_options(name: str) -> dict[str, Any]:
+    """A rig preset's overrides as the values of the options that set those fields."""
+    from ..rig import get_preset
+    from ._run_options import option_fields
+
+    option_of = {field: opt for opt, field in option_fields().items()}
+    option_of[("mpc", "compute_delay")] = "compute_delay"
+    return {option_of[(group, name)]: value for group, name, value in get_preset(name).overrides}
+
+
 def _execute(task, **o: Any) -> None:
     import json
 
     from .._io import check_writable_dir
-    from ..control import resolve_run, run, save_run, settings_record
-    from ..control.output import format_summary
+    from ..control import format_summary, resolve_run, run, save_run, settings_record
 
     ctx = click.get_current_context()
     given = _given(ctx)
     task_params = {p.name for p in ctx.command.params} - _run_option_names()
     if o["rig"] is not None:  # the preset's values, under the options given beside it
-        from ..control.rig import rig_options
-
-        o = {**o, **{k: v for k, v in rig_options(o["rig"]).items() if k not in given}}
+        o = {**o, **{k: v for k, v in _preset_options(o["rig"]).items() if k not in given}}
     if o["start_log"] is not None:
         o = {**o, "initial_q": _log_start(o["start_log"], o["start_format"], o["configuration"])}
     out_dir, video = o["out_dir"], o["video"]
@@ -221,7 +231,10 @@ def _execute(task, **o: Any) -> None:
     from ..experiments import host_probe_ms
 
     probe = host_probe_ms() if out_dir is not None else None
-    result = run(task, settings)
+    from ._progress import progress_bar
+
+    with progress_bar("simulating", "step") as progress:
+        result = run(task, settings, progress=progress)
     click.echo(format_summary(result))
     if out_dir is not None:
         from ..viz import render_run, write_run_page
@@ -229,13 +242,14 @@ def _execute(task, **o: Any) -> None:
         for path in save_run(result, out_dir, plots=not o["no_plots"], host_probe_ms=probe):
             click.echo(f"wrote {path}")
         if video:
-            click.echo(f"wrote {render_run(out_dir)}")
+            with progress_bar("rendering", "frame") as progress:
+                click.echo(f"wrote {render_run(out_dir, progress=progress)}")
         click.echo(f"wrote {write_run_page(out_dir)}")
     if rerun_file is not None:
         from ..viz.rerun import write_rerun
 
         click.echo(f"wrote {write_rerun(result, rerun_file)}")
-    from ..control.outcome import FAILED_OUTCOMES
+    from ..runs import FAILED_OUTCOMES
 
     if result.outcome in FAILED_OUTCOMES:
         ctx.exit(EXIT_FAILED)
@@ -245,7 +259,7 @@ _RAMP = click.option("--ramp", "ramp_time", type=click.FloatRange(min=0), defaul
                      show_default=True, help="Smooth ramp-in time [s].")  # fmt: skip
 
 
-@click.command("run-setpoint")
+@click.command("run-setpoint", cls=RunCommand)
 @click.option("--direction", type=click.Choice(["x", "y", "z"]), default="x", show_default=True)
 @click.option(
     "--distance",
@@ -267,7 +281,7 @@ def run_setpoint(direction: str, distance: float, orientation: str, **opts: Any)
     _execute(SetpointTask(direction, distance, int(orientation)), **opts)
 
 
-@click.command("run-circle")
+@click.command("run-circle", cls=RunCommand)
 @click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
 @click.option(
     "--omega",
@@ -287,7 +301,7 @@ def run_circle(radius: float, omega: int, plane: str, ramp_time: float, **opts: 
     _execute(CircleTask(radius, omega, plane, ramp_time), **opts)
 
 
-@click.command("run-spiral")
+@click.command("run-spiral", cls=RunCommand)
 @click.option("--radius", type=float, default=0.1, show_default=True, help="Radius [m].")
 @click.option(
     "--height", type=float, default=0.12, show_default=True, help="Peak height at half time [m]."
@@ -312,7 +326,7 @@ def run_spiral(
     _execute(SpiralTask(radius, height, omega, plane, ramp_time), **opts)
 
 
-@click.command("run-figure-eight")
+@click.command("run-figure-eight", cls=RunCommand)
 @click.option("--radius", type=float, default=0.1, show_default=True, help="Half width [m].")
 @click.option("--omega", type=int, default=2, show_default=True, help="Loops in the run.")
 @click.option("--plane", type=click.Choice(["xz", "xy", "yz"]), default="xz", show_default=True)
@@ -336,7 +350,7 @@ def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
     return tuple(float(v) for v in (*log.q[0], *hinges[0]))
 
 
-@click.command("run-trajectory")
+@click.command("run-trajectory", cls=RunCommand)
 @click.argument("file", type=click.Path(path_type=Path), required=False)
 @click.option(
     "--relative",
@@ -345,7 +359,8 @@ def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
 )
 @click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="A reference file instead of FILE (see --format).")
-@click.option("--format", "fmt", type=click.Choice(("rows", "lab-wam")), default="rows",
+@click.option("--format", "fmt", type=RegistryChoice(names_of("tasks", "REFERENCE_FORMATS")),
+              default="rows",
               show_default=True, help="rows: t, x, y, z (CSV or NPY); lab-wam: the lab's "
                                       "reference npz (column 0, 8 ms, offsets, looped).")
 @click.option("--loops", type=click.IntRange(1), default=4, show_default=True,
@@ -360,7 +375,7 @@ def run_trajectory(file: Path | None, relative: bool, reference: Path | None, fm
     reads the lab's reference npz (column 0, 8 ms, offsets from the initial tip, looped).
     """
     from ..control import FileTask
-    from ..control.trajectories import load_reference
+    from ..tasks import load_reference
 
     if (file is None) == (reference is None):
         raise click.UsageError("give the trajectory as FILE or as --reference REF, not both")

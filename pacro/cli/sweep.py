@@ -55,7 +55,7 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
     for value in values:
         parts = [p.strip() for p in value.split(",")]
         try:
-            from ..control.trajectories import direction_vector
+            from ..tasks.trajectories import direction_vector
 
             d, dist, o = parts[0], float(parts[1]), int(parts[2])
             direction_vector(d)
@@ -72,22 +72,26 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
 
 def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the sweep commands."""
-    from ..control import CONTROLLERS, PMPC_FORMULATIONS, STRATEGIES
     from ..models import PRESETS, REPORT_CONFIGURATIONS
+    from ._run_options import LazyOption, names_of
 
+    controllers, strategies = names_of("control", "CONTROLLERS"), names_of("control", "STRATEGIES")
+    formulations = names_of("control", "PMPC_FORMULATIONS")
     opts = [
-        click.option("--controller", "controllers", default=",".join(CONTROLLERS[::-1]),
-                     show_default=True, help=f"List of {', '.join(CONTROLLERS)}."),
+        click.option("--controller", "controllers", cls=LazyOption,
+                     default=lambda: ",".join(reversed(controllers())), show_default=True,
+                     help=lambda: f"List of {', '.join(controllers())}."),
         click.option("--config", "configurations", default=",".join(REPORT_CONFIGURATIONS),
                      show_default=True, help="List of initial configurations."),
-        click.option("--strategy", "strategies", default="fast", show_default=True,
-                     help=f"List of {', '.join(STRATEGIES)}."),
+        click.option("--strategy", "strategies", cls=LazyOption, default="fast",
+                     show_default=True, help=lambda: f"List of {', '.join(strategies())}."),
         click.option("--preset", "presets", default="default", show_default=True,
                      help=f"List of {', '.join(PRESETS)}."),
         click.option("--beta", "betas", default="1.0", show_default=True,
                      help="PMPC: list of angle-bound scales."),
-        click.option("--pmpc-formulation", "formulations", default="pacro", show_default=True,
-                     help=f"PMPC: list of tilt formulations ({', '.join(PMPC_FORMULATIONS)})."),
+        click.option("--pmpc-formulation", "formulations", cls=LazyOption, default="pacro",
+                     show_default=True, help=lambda: "PMPC: list of tilt formulations "
+                                                     f"({', '.join(formulations())})."),
         click.option("--replicas", type=click.IntRange(min=0), default=0, show_default=True,
                      help="Run each point K times with seeded 1e-6 rad joint-reading noise "
                           "(seeds 0..K-1; 0: once, exact state)."),

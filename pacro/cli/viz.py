@@ -32,17 +32,23 @@ def render(run_dir: Path, out_file: Path | None, fps: int, camera: str, size: st
     import time
 
     from .._gl import backend
-    from ..viz import VideoSettings, load_run, render_run
+    from ..viz import VideoSettings, load_run, render_run, write_run_page
+    from ._progress import progress_bar
 
     w, h = _size(size)
     settings = VideoSettings(fps=fps, camera=camera, width=w, height=h)
     run = load_run(run_dir)
     start = time.perf_counter()
-    out = render_run(run_dir, out_file, settings)
+    with progress_bar("rendering", "frame") as progress:
+        out = render_run(run_dir, out_file, settings, progress)
     frames = int(round(run.duration * fps))
     elapsed = time.perf_counter() - start
     click.echo(f"wrote {out} ({frames} frames, {frames / elapsed:.1f} frames/s, "
                f"MUJOCO_GL={backend()})")  # fmt: skip
+    page = run.folder / "index.html"
+    if page.is_file() and out.resolve() == (run.folder / "run.mp4").resolve():
+        # the page embeds this video: write it again with it
+        click.echo(f"wrote {write_run_page(run_dir)}")
 
 
 @click.command("view")

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .mpc import SolveStats
+from .controller import SolveStats
 from .preplan import Preplan
 from .problem import N_ARM
 

@@ -5,34 +5,16 @@ from __future__ import annotations
 import math
 import time
 from collections import deque
-from dataclasses import dataclass, field
 
 import crocoddyl
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import ParameterError
+from ..tasks.trajectories import Trajectory
+from .controller import SolveStats
 from .problem import N_ARM, ProblemFactory
 from .settings import ControllerSettings
-from .trajectories import Trajectory
-
-
-@dataclass
-class SolveStats:
-    """Per-solve statistics, filled in by the controller.
-
-    Attributes:
-        times: Wall time of each online solve [s] (reference update + solve).
-        iterations: Solver iterations of each solve.
-        costs: Cost after each solve.
-        barrier_active: PMPC: running nodes whose clipped angle barrier is active (the tilt
-            beyond its bound) in each solve's solution; empty for plain MPC.
-    """
-
-    times: list[float] = field(default_factory=list)
-    iterations: list[int] = field(default_factory=list)
-    costs: list[float] = field(default_factory=list)
-    barrier_active: list[int] = field(default_factory=list)
 
 
 class MpcController:

@@ -11,8 +11,8 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
+from ..tasks.trajectories import Trajectory
 from .problem import ProblemFactory
-from .trajectories import Trajectory
 
 
 @dataclass(frozen=True)

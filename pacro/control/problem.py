@@ -12,12 +12,12 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
+from ..models import N_ARM
 from .actuation import ACTUATIONS, make_actuation
 from .barriers import ActivationModelLogBarrier, LogBarrier
 
 TIP_FRAME = "pendulum_tip"
 PIVOT_FRAME = "pendulum_base"
-N_ARM = 4
 JOINT_BARRIERS = ("log", "quadratic", "none")
 
 

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from .._dataclass_io import from_dict, unflatten
 from ..exceptions import ModelFileError, ParameterError
+from ..tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task, task_name
 from .run import RunConfig, RunSettings, resolve_run
-from .tasks import CircleTask, FigureEightTask, FileTask, SetpointTask, SpiralTask, Task, task_name
 
 TASKS: dict[str, type] = {
     "setpoint": SetpointTask, "circle": CircleTask, "spiral": SpiralTask,

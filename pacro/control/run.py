@@ -6,17 +6,18 @@ import logging
 import math
 import os
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
 from .._numbers import is_finite
 from .._provenance import provenance
-from ..exceptions import ParameterError, UnknownNameError, UnreachableTargetError
+from ..exceptions import ParameterError, UnreachableTargetError
 from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
 from ..models.options import marker_fractions
-from .lqr import LqrController
-from .metrics import (
+from ..rig import Disturbances, PlantSettings, SensingSettings
+from ..runs.metrics import (
     Metrics,
     barrier_share,
     estimator_metrics,
@@ -25,20 +26,18 @@ from .metrics import (
     tracking_errors,
     window_mean,
 )
-from .mpc import MpcController
-from .outcome import classify
-from .plant import Disturbances, PlantSettings, SensingSettings
+from ..runs.outcome import classify
+from ..runs.record import FALL_ANGLE_DEG, SimulationRecord
+from ..tasks import Task, task_name
+from .controller import Controller
+from .controllers import ControllerInputs, get_controller, uses_plan
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings
 from .settings import ControllerSettings, MpcSettings
-from .simulation import FALL_ANGLE_DEG, SimulationRecord, simulate
+from .simulation import simulate
 from .strategy import resolve
-from .tasks import Task, task_name
 
 log = logging.getLogger(__name__)
-
-CONTROLLERS: tuple[str, ...] = ("pmpc", "mpc", "lqr")
-
 
 def _check_initial_q(q: tuple[float, ...] | None) -> None:
     if q is not None and (len(q) != 6 or not all(is_finite(v) for v in q)):
@@ -52,7 +51,8 @@ class RunConfig:
     Attributes:
         configuration: Named initial configuration (its mount selects the model).
         preset: Model preset (``"default"`` or ``"report"``).
-        controller: ``"pmpc"`` (preplanned MPC) or ``"mpc"``.
+        controller: A name of :data:`~pacro.control.CONTROLLERS`: ``"pmpc"`` (preplanned
+            MPC), ``"mpc"`` or ``"lqr"`` (the lab's, along the plan).
         mpc: Receding-horizon request (horizon, factor, strategy, and any solver setting to
             fix; ``None`` fields are the strategy's, :mod:`pacro.control.strategy`).
         preplan: Offline plan settings (PMPC only; ``None``: the strategy's for the task).
@@ -87,8 +87,7 @@ class RunConfig:
     def __post_init__(self) -> None:
         get_configuration(self.configuration)
         _check_initial_q(self.initial_q)
-        if self.controller not in CONTROLLERS:
-            raise UnknownNameError("controller", self.controller, CONTROLLERS)
+        get_controller(self.controller)  # UnknownNameError lists the registered ones
         if not (is_finite(self.duration) and self.duration > 0):
             raise ParameterError("duration", self.duration, "a finite number > 0 [s]")
         if not (is_finite(self.fall_angle_deg) and 0 < self.fall_angle_deg <= 180):
@@ -130,7 +129,7 @@ class RunResult:
 
     @property
     def outcome(self) -> str:
-        """How the run ended (:func:`pacro.control.outcome.classify`)."""
+        """How the run ended (:func:`pacro.runs.outcome.classify`)."""
         m = self.metrics
         return classify(self.fell, self.task.kind, m.angle_error_deg, m.position_error_m)
 
@@ -165,7 +164,7 @@ class RunSettings:
     Attributes:
         configuration: Named initial configuration.
         preset: Model preset.
-        controller: ``"pmpc"`` or ``"mpc"``.
+        controller: ``"pmpc"``, ``"mpc"`` or ``"lqr"`` (:data:`~pacro.control.CONTROLLERS`).
         strategy: The strategy that resolved the controller settings.
         task_kind: ``"setpoint"`` or ``"path"``.
         duration: Simulated time [s].
@@ -201,8 +200,10 @@ class RunSettings:
         RunConfig(configuration=self.configuration, preset=self.preset,
                   controller=self.controller, duration=self.duration,
                   fall_angle_deg=self.fall_angle_deg)  # fmt: skip  (validates those fields)
-        if (self.preplan is None) != (self.controller == "mpc"):
-            raise ParameterError("preplan", self.preplan, "settings for PMPC, None for MPC")
+        if (self.preplan is None) == uses_plan(self.controller):
+            raise ParameterError("preplan", self.preplan,
+                                 "settings for a controller with a plan (PMPC, LQR), None for "
+                                 "one without (MPC)")  # fmt: skip
         if (self.preplan_problem is None) != (self.preplan is None):
             raise ParameterError("preplan_problem", self.preplan_problem,
                                  "given exactly when preplan is")  # fmt: skip
@@ -293,8 +294,29 @@ class PreparedRun:
     mj_model: object
     q0: np.ndarray
     target: object
-    controller: MpcController
+    controller: Controller
     plan: Preplan | None
+
+
+def build_models(config: RunConfig | RunSettings, **model_overrides: object):
+    """The planner's and the plant's parameters and models of a run, kept apart.
+
+    The planner (and the estimator) get the preset with the model options; the plant gets
+    those with the plant's mismatch on top, and the capture system's marker sites when an
+    estimator runs.
+
+    Returns:
+        ``(params, plant_params, pin_model, mj_model)``: Pinocchio from ``params``, MuJoCo
+        (robot only) from ``plant_params``.
+    """
+    conf = get_configuration(config.configuration)
+    params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
+    plant_params = params if config.plant.same_model else config.plant.apply(params)
+    if config.sensing.resolved_estimator != "none":
+        # The capture system's markers as sites of the plant's model.
+        plant_params = replace(plant_params,
+                               markers=marker_fractions(config.sensing.mocap().markers))
+    return params, plant_params, load_pinocchio(params), load_mujoco(plant_params)
 
 
 def prepare(task: Task, config: RunConfig | RunSettings | None = None,
@@ -312,13 +334,7 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     """
     config = config or RunConfig()
     conf = get_configuration(config.configuration)
-    params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
-    plant_params = params if config.plant.same_model else config.plant.apply(params)
-    if config.sensing.resolved_estimator != "none":
-        # The capture system's markers as sites of the plant's model.
-        plant_params = replace(plant_params,
-                               markers=marker_fractions(config.sensing.mocap().markers))
-    pin_model, mj_model = load_pinocchio(params), load_mujoco(plant_params)
+    params, plant_params, pin_model, mj_model = build_models(config, **model_overrides)
     sim_dt = float(mj_model.opt.timestep)
     if isinstance(config, RunConfig):
         settings = resolve_run(task, config, sim_dt)
@@ -341,22 +357,19 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     factory = ProblemFactory(pin_model, x0, limits, mpc.problem)
     target = task.build(factory.tip_position(x0), settings.duration, sim_dt)
     check_reach(pin_model, target.t, target.p)
-    plan, reference, profile, states = None, target, None, None
-    if settings.controller in ("pmpc", "lqr"):
+    plan = None
+    if uses_plan(settings.controller):
         plan_factory = ProblemFactory(pin_model, x0, limits, settings.preplan_problem)
         plan = preplan(plan_factory, target, settings.preplan)
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
-        reference, profile, states = plan.tip, plan.rotation, plan.states
-    if settings.controller == "lqr":
-        controller = LqrController(plan, settings.preplan.node_dt, limits)
-    else:
-        controller = MpcController(factory, reference, mpc, angle_profile=profile,
-                                   state_plan=states)  # fmt: skip
+    controller = get_controller(settings.controller).build(ControllerInputs(
+        factory, target, mpc, plan, settings.preplan, limits))  # fmt: skip
     return PreparedRun(settings, params, plant_params, pin_model, mj_model, q0, target,
                        controller, plan)  # fmt: skip
 
 
 def run(task: Task, config: RunConfig | RunSettings | None = None,
+        progress: Callable[[int, int], None] | None = None,
         **model_overrides: object) -> RunResult:  # fmt: skip
     """Plan (PMPC), then control the robot in MuJoCo for the task's duration.
 
@@ -364,6 +377,7 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
         task: What the tip should do.
         config: A request (default: the report's headline PMPC run), or resolved settings
             (from :func:`resolve_run`, ``--show-settings`` or a record) to run as they are.
+        progress: Called as ``progress(done, steps)`` while the loop runs (a progress bar).
         **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace (e.g.
             ``pendulum=PendulumParams(length=0.4)``).
 
@@ -377,7 +391,7 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg,
                       config.plant, config.sensing, config.disturbances,
-                      p.pin_model)  # fmt: skip
+                      p.pin_model, progress)  # fmt: skip
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
     timing = solve_metrics(controller.stats.times, controller.stats.iterations,
                            record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
@@ -396,3 +410,47 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
                      tuple(p.params.torque_limits))  # fmt: skip
+
+
+def format_summary(result: RunResult) -> str:
+    """The figures of a run as the aligned text table ``pacro run-*`` prints."""
+    m, st = result.metrics, result.settings
+    summary = result.summary()
+    window = "last 0.6 s" if result.task.kind == "setpoint" else "whole run"
+    rows = [
+        ("task", summary["task"] + " " + ", ".join(
+            f"{k}={v}" for k, v in summary["task_settings"].items())),
+        ("controller", f"{st.controller} ({st.strategy}), H={st.mpc.horizon}, "
+                       f"f={st.mpc.factor}, config={st.configuration}, preset={st.preset}"),
+        (f"position error ({window})", f"{m.position_error_m:.4g} m"),
+        (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"
+         + ("" if math.isnan(m.plan_angle_deg) else f" (plan: {m.plan_angle_deg:.4g} deg)")),
+        ("fell", f"{'YES: ' + result.reason if result.fell else 'no'}"),
+        ("outcome", result.outcome),
+        *([("position error (whole run)", f"{m.run_position_error_m:.4g} m"),
+           ("angle error (whole run)", f"{m.run_angle_error_deg:.4g} deg")]
+          if window != "whole run" else []),
+        ("solver time (online)", f"{m.solver_time_s:.3f} s over {m.solves} solves"),
+        ("per solve median / p95 / max", f"{m.solve_time_median_s * 1e3:.2f} / "
+         f"{m.solve_time_p95_s * 1e3:.2f} / {m.solve_time_max_s * 1e3:.2f} ms"),
+        ("iterations per solve", f"{m.iterations_mean:.2f} (at most "
+                                 f"{st.mpc.solver.max_iterations})"),
+        *([("angle barrier active", f"{100 * m.angle_barrier_active:.3g} % of nodes "
+            f"(beta {st.mpc.angle_beta:g}, {st.mpc.pmpc_formulation} formulation)")]
+          if not math.isnan(m.angle_barrier_active) else []),
+        *([("estimator", f"{st.sensing.resolved_estimator}: hinge angle RMS error "
+            f"{m.estimator_angle_rms_deg:.3g} deg (pole direction "
+            f"{m.estimator_direction_rms_deg:.3g} deg), rate "
+            f"{m.estimator_rate_rms_deg_s:.3g} deg/s, "
+            f"median {m.estimator_step_median_ms:.3g} ms per step")]
+          if not math.isnan(m.estimator_angle_rms_deg) else []),
+        ("deadline misses", f"{m.deadline_misses} (deadline {m.deadline_s * 1e3:.0f} ms)"),
+        ("real-time factor", f"{m.real_time_factor:.2f}"),
+        ("torque rate J1..J4", " / ".join(f"{v:.3g}" for v in m.torque_rate_nm)
+         + " N m per step (mean |delta tau|)"),
+        ("torque saturation J1..J4", " / ".join(f"{100 * v:.2g} %" for v in
+                                                m.torque_saturation) + " of steps"),
+        ("preplan time (offline)", f"{result.preplan_time_s:.3f} s"),
+    ]  # fmt: skip
+    width = max(len(r[0]) for r in rows)
+    return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)

@@ -17,6 +17,7 @@ from dataclasses import dataclass, replace
 from typing import Protocol
 
 from ..exceptions import UnknownNameError
+from .controllers import uses_plan
 from .preplan import PreplanSettings
 from .problem import CostWeights, ProblemSettings
 from .settings import (
@@ -185,7 +186,7 @@ class _Common:
             measured_delay=request.measured_delay,
         )
         plan = plan_problem = None
-        if controller in ("pmpc", "lqr"):  # LQR runs along the plan PMPC would follow
+        if uses_plan(controller):  # LQR runs along the plan PMPC would follow
             plan = preplan or (SETPOINT_PREPLAN if setpoint else PATH_PREPLAN)
             # The plan keeps the online problem's torque margin, so the MPC can follow it.
             plan_problem = ProblemSettings(

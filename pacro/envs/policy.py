@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
-from ..control import MpcSettings, RunConfig, prepare, tracking_errors
+from ..control import MpcSettings, prepare, tracking_errors
 from .wam import WamPendulumEnv
 
 
@@ -17,25 +17,30 @@ class MpcPolicy:
     with the first observation, then the policy with each observation and the time.
 
     Args:
-        env: The environment (its task, configuration, preset and model).
-        controller: ``"pmpc"`` or ``"mpc"``.
-        mpc: Receding-horizon settings (default: H = 20, f = 4, fast strategy).
+        env: The environment (its task and run configuration: models, plant, sensing).
+        controller: A name of :data:`pacro.control.CONTROLLERS` (``"pmpc"``, ``"mpc"``,
+            ``"lqr"``).
+        mpc: Receding-horizon settings (default: the environment's: H = 20, f = 4, fast
+            strategy, and a rig preset's computation delay).
     """
 
     def __init__(self, env: WamPendulumEnv, controller: str = "pmpc",
                  mpc: MpcSettings | None = None) -> None:  # fmt: skip
         if env.frame_skip != 1:
             raise ValueError("MpcPolicy steps at the simulation rate: use frame_skip=1")
-        config = RunConfig(configuration=env.configuration, preset=env.preset,
-                           controller=controller, mpc=mpc or MpcSettings(),
-                           duration=env.duration, fall_angle_deg=env.fall_angle_deg)  # fmt: skip
+        config = replace(env.config, controller=controller, mpc=mpc or env.config.mpc)
         self.prepared = prepare(env.task, config, **env.model_overrides)
+        self.env = env
         self.controller = self.prepared.controller
         self._nx = env.model.nq + env.model.nv
 
     def reset(self, observation: np.ndarray) -> None:
-        """Warm up the controller at the first state."""
-        self.controller.reset(np.asarray(observation[: self._nx], dtype=float))
+        """Warm up the controller at the episode's known initial state, as ``pacro run-*`` does.
+
+        That is the environment's state at rest at the reset (``observation`` is what the
+        sensing read then, which under a rig already holds the first readings' noise).
+        """
+        self.controller.reset(self.env.initial_state)
 
     def __call__(self, observation: np.ndarray, t: float) -> np.ndarray:
         """Arm torques for this observation at time ``t`` [s]."""
@@ -47,7 +52,8 @@ class Episode:
     """What an episode recorded, one row per step (the states before each action).
 
     Attributes:
-        tip: Tip positions [m].
+        tip: Tip positions [m] (MuJoCo's).
+        tau: The policy's torques at each step [N m].
         target: Targets [m].
         tilt_deg: Pendulum tilts [deg].
         reward: Rewards.
@@ -57,6 +63,7 @@ class Episode:
     """
 
     tip: np.ndarray
+    tau: np.ndarray
     target: np.ndarray
     tilt_deg: np.ndarray
     reward: np.ndarray
@@ -70,14 +77,16 @@ def run_episode(env: WamPendulumEnv, policy, seed: int | None = None) -> Episode
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset(obs)
-    tips, targets, tilts, rewards = [], [], [], []
+    tips, targets, tilts, rewards, taus = [], [], [], [], []
     terminated = truncated = False
     while not (terminated or truncated):
         tips.append(info["tip"])
         targets.append(info["target"])
         tilts.append(info["tilt_deg"])
-        obs, reward, terminated, truncated, info = env.step(policy(obs, info["t"]))
+        action = policy(obs, info["t"])
+        taus.append(np.array(action, dtype=float))
+        obs, reward, terminated, truncated, info = env.step(action)
         rewards.append(reward)
     tip, target, tilt = np.array(tips), np.array(targets), np.array(tilts)
     pos, ang, _ = tracking_errors(tip, target, tilt, env.task.kind)
-    return Episode(tip, target, tilt, np.array(rewards), terminated, pos, ang)
+    return Episode(tip, np.array(taus), target, tilt, np.array(rewards), terminated, pos, ang)

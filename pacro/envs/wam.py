@@ -1,7 +1,12 @@
-"""``pacro/WamPendulum-v0``: the WAM balancing its pendulum as a Gymnasium environment."""
+"""``pacro/WamPendulum-v0``: the WAM balancing its pendulum as a Gymnasium environment.
+
+The plant side is :class:`pacro.rig.ClosedLoop`, the one ``pacro run-*`` steps: the same
+models, sensing (encoders, motion capture, estimator), actuator delay and pushes.
+"""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -9,12 +14,15 @@ from typing import Any
 import gymnasium as gym
 import mujoco
 import numpy as np
+import pinocchio as pin
 
 from .._numbers import is_finite
-from ..control import SetpointTask, Task
-from ..control.simulation import FALL_ANGLE_DEG, pendulum_angle_deg, route_mujoco_warnings
+from ..control import RunConfig, build_models
 from ..exceptions import ParameterError
-from ..models import get_configuration, load_mujoco, preset_params
+from ..models import ModelOptions, get_configuration, load_mujoco
+from ..rig import ClosedLoop, Disturbances, PlantSettings, SensingSettings, get_preset
+from ..runs import FALL_ANGLE_DEG, pendulum_angle_deg
+from ..tasks import SetpointTask, Task
 
 
 @dataclass(frozen=True)
@@ -42,9 +50,14 @@ class WamPendulumEnv(gym.Env):
     """The closed loop of ``pacro run-*`` with the controller replaced by an agent.
 
     One step is one MuJoCo step (2 ms) times ``frame_skip``, the action (4 arm torques) held.
-    Observation: joint positions (4 arm + 2 pendulum hinges) [rad], joint velocities [rad/s]
-    and the tip error (tip - target) [m]: 15 numbers. Reward: minus the weighted tip error,
-    tilt and torque (:class:`RewardWeights`). Terminated when the pendulum falls (tilt above
+    The plant is :class:`~pacro.rig.ClosedLoop`, as in ``pacro run-*``: with a ``rig``
+    preset or ``sensing`` settings the agent sees what the sensing chain reads (encoders,
+    motion capture, the estimator), torques act through the actuator's delay, scale and bias,
+    and pushes act. Observation: joint positions (4 arm + 2 pendulum hinges) [rad], joint
+    velocities [rad/s], as read, and the tip error (tip - target) [m], the tip from MuJoCo
+    when the sensing is exact, else from the read joints by the planner's kinematics: 15
+    numbers. Reward: minus the weighted true tip error, tilt and torque
+    (:class:`RewardWeights`). Terminated when the pendulum falls (tilt above
     ``fall_angle_deg``) or the simulation becomes unstable; truncated at the task's end.
 
     Args:
@@ -60,6 +73,12 @@ class WamPendulumEnv(gym.Env):
         width: Rendered image width [px].
         height: Rendered image height [px].
         camera: Named camera of the scene (``None``: the free camera).
+        rig: A rig preset (:data:`pacro.rig.RIG_PRESETS`, e.g. ``"lab"``), applied under the
+            settings given beside it, as ``--rig`` is.
+        model: Model options of planner and plant.
+        plant: The plant's mismatch.
+        sensing: What the agent reads (default: the exact state).
+        disturbances: Actuation delay and pushes.
         **model_overrides: Fields of :class:`~pacro.models.WamParams` to replace.
     """
 
@@ -70,7 +89,11 @@ class WamPendulumEnv(gym.Env):
                  fall_angle_deg: float = FALL_ANGLE_DEG, init_noise: float = 0.0,
                  frame_skip: int = 1, reward: RewardWeights | None = None,
                  render_mode: str | None = None, width: int = 640, height: int = 480,
-                 camera: str | None = "front", **model_overrides: Any) -> None:  # fmt: skip
+                 camera: str | None = "front", rig: str | None = None,
+                 model: ModelOptions | None = None, plant: PlantSettings | None = None,
+                 sensing: SensingSettings | None = None,
+                 disturbances: Disturbances | None = None,
+                 **model_overrides: Any) -> None:  # fmt: skip
         if render_mode not in (None, *self.metadata["render_modes"]):
             raise ParameterError("render_mode", render_mode, "None or 'rgb_array'")
         if not (isinstance(frame_skip, int) and frame_skip >= 1):
@@ -79,8 +102,18 @@ class WamPendulumEnv(gym.Env):
             raise ParameterError("init_noise", init_noise, "a finite number >= 0 [rad]")
         if not (is_finite(duration) and duration > 0):
             raise ParameterError("duration", duration, "a finite number > 0 [s]")
-        route_mujoco_warnings()
         self.task = task or SetpointTask("x", 0.1, -1)
+        given = {"model": model, "plant": plant, "sensing": sensing,
+                 "disturbances": disturbances}  # fmt: skip
+        config = RunConfig(configuration=configuration, preset=preset, duration=duration,
+                           fall_angle_deg=fall_angle_deg,
+                           **{k: v for k, v in given.items() if v is not None})  # fmt: skip
+        if rig is not None:  # the preset under the settings given beside it
+            keep = frozenset((g, f.name) for g, v in given.items() if v is not None
+                             for f in dataclasses.fields(v))  # fmt: skip
+            config = get_preset(rig).apply(config, keep)
+        self.config = config
+        """The run configuration this environment is (controller fields unused)."""
         self.configuration, self.preset, self.duration = configuration, preset, duration
         self.fall_angle_deg, self.init_noise = fall_angle_deg, init_noise
         self.frame_skip = frame_skip
@@ -88,56 +121,71 @@ class WamPendulumEnv(gym.Env):
         self.render_mode, self.width, self.height, self.camera = render_mode, width, height, camera
         self.model_overrides = model_overrides
         conf = get_configuration(configuration)
-        self.params = preset_params(preset, conf.mount, **model_overrides)
-        self.model = load_mujoco(self.params)
-        self.data = mujoco.MjData(self.model)
+        self.params, self.plant_params, self.pin_model, self.model = build_models(
+            config, **model_overrides)  # fmt: skip
         self.q0 = np.array(conf.q, dtype=float)
-        self._tip = self.model.site("pendulum_tip").id
-        self._pivot = self.model.site("pendulum_base").id
         self.dt_sim = float(self.model.opt.timestep)
         self.dt = self.dt_sim * frame_skip
-        self.data.qpos[:] = self.q0
-        mujoco.mj_forward(self.model, self.data)
-        target = self.task.build(self.data.site_xpos[self._tip].copy(), duration, self.dt_sim)
+        data = mujoco.MjData(self.model)
+        data.qpos[:] = self.q0
+        mujoco.mj_forward(self.model, data)
+        tip0 = data.site_xpos[self.model.site("pendulum_tip").id].copy()
+        target = self.task.build(tip0, duration, self.dt_sim)
         self.target = target.p
         self.max_steps = (target.t.size - 1) // frame_skip
+        self.loop = ClosedLoop(self.model, self.max_steps * frame_skip, config.plant,
+                               config.sensing, config.disturbances, self.pin_model,
+                               fall_angle_deg)  # fmt: skip
+        self._exact = config.sensing.exact
+        self._pin_data = self.pin_model.createData()
+        self._tip_frame = self.pin_model.getFrameId("pendulum_tip")
         self.limits = np.asarray(self.params.torque_limits, dtype=float)
         self.action_space = gym.spaces.Box(-self.limits, self.limits, dtype=np.float64)
         n = self.model.nq + self.model.nv + 3
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (n,), dtype=np.float64)
         self._step = 0
+        self._x0 = np.zeros(self.model.nq + self.model.nv)
+        self._seen = np.zeros(self.model.nq + self.model.nv)
         self._renderer = None
         self._scene = None
         self._scene_data = None
+
+    @property
+    def data(self) -> mujoco.MjData:
+        """The plant's MuJoCo data."""
+        return self.loop.data
 
     # -- gymnasium API ----------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start at the configuration (perturbed by ``init_noise``), at rest."""
         super().reset(seed=seed)
-        mujoco.mj_resetData(self.model, self.data)
         q = self.q0.copy()
         if self.init_noise > 0:
             q += self.np_random.uniform(-self.init_noise, self.init_noise, q.shape)
-        self.data.qpos[:] = q
-        mujoco.mj_forward(self.model, self.data)
+        seen = self.loop.reset(q)
+        self._x0[:] = self.loop.x
+        self._seen[:] = self.loop.x if seen is None else seen
         self._step = 0
         return self._observation(), self._info()
 
     def step(self, action):
         """Apply the torques for ``frame_skip`` MuJoCo steps."""
         u = np.clip(np.asarray(action, dtype=float), -self.limits, self.limits)
-        self.data.ctrl[:] = u
         for _ in range(self.frame_skip):
-            mujoco.mj_step(self.model, self.data)
+            seen = self.loop.step(u)
+            if seen is None:
+                break
+            self._seen[:] = seen
         self._step += 1
-        obs = self._observation()
+        loop = self.loop
         tilt = self.tilt_deg()
-        unstable = (not np.all(np.isfinite(obs))
-                    or self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0)  # fmt: skip
-        terminated = bool(unstable or tilt > self.fall_angle_deg)
-        truncated = bool(not terminated and self._step >= self.max_steps)
+        unstable = loop.fell and "unstable" in loop.reason or not np.all(np.isfinite(loop.x))
+        terminated = bool(unstable or loop.fell or tilt > self.fall_angle_deg)
+        truncated = bool(not terminated and (loop.ended or self._step >= self.max_steps))
+        obs = self._observation()
         w = self.reward_weights
-        error = obs[-3:] if np.all(np.isfinite(obs)) else np.full(3, np.inf)
+        error = loop.tip - self._target_now()
+        error = error if np.all(np.isfinite(error)) else np.full(3, np.inf)
         reward = -(w.position * float(error @ error) + w.tilt * math.radians(tilt) ** 2
                    + w.torque * float(np.sum((u / self.limits) ** 2)))  # fmt: skip
         info = self._info()
@@ -150,7 +198,7 @@ class WamPendulumEnv(gym.Env):
         if self.render_mode != "rgb_array":
             return None
         if self._renderer is None:
-            self._scene = load_mujoco(self.params, scene=True)
+            self._scene = load_mujoco(self.plant_params, scene=True)
             self._scene_data = mujoco.MjData(self._scene)
             self._renderer = mujoco.Renderer(self._scene, self.height, self.width)
         self._scene_data.qpos[:] = self.data.qpos
@@ -168,25 +216,34 @@ class WamPendulumEnv(gym.Env):
     @property
     def time(self) -> float:
         """Simulation time [s]."""
-        return float(self.data.time)
+        return self.loop.time
+
+    @property
+    def initial_state(self) -> np.ndarray:
+        """The episode's known initial state ``(q, v)`` at rest (what a controller starts at)."""
+        return self._x0.copy()
 
     def state(self) -> np.ndarray:
-        """(q, v) as the controllers take it."""
-        return np.concatenate([self.data.qpos, self.data.qvel])
+        """MuJoCo's (q, v), the truth."""
+        return self.loop.x.copy()
 
     def tilt_deg(self) -> float:
-        """Pendulum tilt from world z [deg]."""
-        return float(pendulum_angle_deg(self.data.site_xpos[self._pivot],
-                                        self.data.site_xpos[self._tip])[0])  # fmt: skip
+        """Pendulum tilt from world z [deg] (MuJoCo's sites when the state was last read)."""
+        return float(pendulum_angle_deg(self.loop.pivot, self.loop.tip)[0])
 
     def _target_now(self) -> np.ndarray:
         k = min(self._step * self.frame_skip, self.target.shape[0] - 1)
         return self.target[k]
 
     def _observation(self) -> np.ndarray:
-        tip = self.data.site_xpos[self._tip]
-        return np.concatenate([self.data.qpos, self.data.qvel, tip - self._target_now()])
+        if self._exact:
+            tip = self.loop.tip
+        else:  # the tip where the read joints put it (the agent does not see MuJoCo)
+            pin.framesForwardKinematics(self.pin_model, self._pin_data,
+                                        self._seen[: self.model.nq])  # fmt: skip
+            tip = self._pin_data.oMf[self._tip_frame].translation
+        return np.concatenate([self._seen, tip - self._target_now()])
 
     def _info(self) -> dict:
-        return {"t": self.time, "tip": self.data.site_xpos[self._tip].copy(),
+        return {"t": self.time, "tip": self.loop.tip.copy(),
                 "target": self._target_now().copy(), "tilt_deg": self.tilt_deg()}  # fmt: skip

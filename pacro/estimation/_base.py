@@ -1,16 +1,15 @@
-"""What every estimator shares: its state vector layout and its counters."""
+"""What every estimator shares: the contract (:class:`Estimator`), its inputs and counters."""
 
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 import numpy as np
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-
-N_ARM = 4
-"""Actuated arm joints (the last two of the model's joints are the passive hinges)."""
+from ..models import N_ARM
 
 
 def check_friction(damping: tuple[float, ...], coulomb: tuple[float, ...],
@@ -57,21 +56,67 @@ class Frame:
     hinges: np.ndarray
 
 
-class StateEstimate:
-    """The estimate ``z = (q, v, d)``: positions, velocities, arm torque disturbance.
+class Estimator(ABC):
+    """The whole contract of a state estimator: what the rig's loop calls, and when.
 
-    Subclasses set ``self.n`` (joints) and ``self.z``.
+    An estimator is built once for a model and a loop period ``dt`` and then driven, at every
+    loop step ``k`` (time ``t0 + k dt``), in this order:
+
+    1. :meth:`predict` (from step 1 on): advance one step of ``dt`` under the torques last
+       given to :meth:`apply`;
+    2. :meth:`update_joints` with the arm's encoder reading taken at this step;
+    3. :meth:`update_capture` with every motion-capture frame delivered by now, oldest first;
+       a frame carries the instant it was taken (:attr:`Frame.taken`), which may lie in the
+       past (latency): how it is used is the estimator's (the EKF applies it at its own
+       instant and re-propagates; the lab's observer applies it on arrival);
+    4. :attr:`state` is read by the controller, :attr:`unmodelled_torque` by the
+       disturbance compensation;
+    5. :meth:`apply` with the torques commanded to act from now.
+
+    :meth:`reset` starts again at a known state. Implementations keep their arrays between
+    steps (no allocation in the loop) and count what they did in :attr:`stats`.
+
+    Attributes:
+        n: Joints of the model (arm, then the two hinges).
+        z: The estimate ``(q, v, d)``: positions [rad], velocities [rad/s] and a torque
+            disturbance per arm joint [N m].
+        t: Time of the estimate [s].
+        stats: Counters since the last reset.
     """
 
     n: int
     z: np.ndarray
+    t: float
+    stats: EstimatorStats
 
-    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:  # pragma: no cover
-        raise NotImplementedError
+    @abstractmethod
+    def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
+        """Start at state ``x0 = (q, v)`` at time ``t0`` [s], torque ``u0`` acting."""
+
+    @abstractmethod
+    def apply(self, u: np.ndarray) -> None:
+        """The arm torques commanded to act from now until the next step [N m]."""
+
+    @abstractmethod
+    def predict(self) -> None:
+        """Advance the estimate one step of ``dt`` (its time by ``dt``)."""
+
+    @abstractmethod
+    def update_joints(self, q_arm: np.ndarray) -> bool:
+        """Apply the arm's encoder reading taken now [rad]; False if it was rejected."""
+
+    @abstractmethod
+    def update_frame(self, hinges: np.ndarray, t_taken: float) -> bool:
+        """Apply a frame's two hinge angles [rad] taken at ``t_taken`` [s]."""
 
     def update_capture(self, frame: Frame) -> bool:
-        """Apply a motion-capture frame (by default: its hinge angles)."""
+        """Apply a motion-capture frame (by default: its hinge angles at its time stamp)."""
         return self.update_frame(frame.hinges, frame.taken)
+
+    @property
+    def covariance(self) -> np.ndarray | None:
+        """Covariance of :attr:`z` (``None``: the estimator keeps none)."""
+        return None
 
     @property
     def unmodelled_torque(self) -> np.ndarray:
@@ -91,3 +136,27 @@ class StateEstimate:
     def disturbance(self) -> np.ndarray:
         """The estimated torque disturbance on each arm joint [N m] (a view)."""
         return self.z[2 * self.n :]
+
+
+@dataclass(frozen=True)
+class EstimatorInputs:
+    """What the rig knows when it builds an estimator (the registry's builders take this).
+
+    Nothing here comes from the plant: the model is the controller's, the noise levels the
+    estimator's own tuning, the friction what the user told the estimator to model.
+
+    Attributes:
+        model: The controller's Pinocchio model (arm and pendulum).
+        dt: Loop period [s].
+        joint_noise: Standard deviation of a joint reading the estimator assumes [rad].
+        frame_noise: Standard deviation of a frame's hinge angle it assumes [rad].
+        damping: Viscous friction to model per arm joint [N m s/rad].
+        coulomb: Coulomb friction to model per arm joint [N m].
+    """
+
+    model: object
+    dt: float  # [s]
+    joint_noise: float  # [rad]
+    frame_noise: float  # [rad]
+    damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
+    coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]

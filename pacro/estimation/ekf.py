@@ -25,7 +25,7 @@ from scipy.stats import chi2
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from ._base import N_ARM, EstimatorStats, Frame, StateEstimate, check_friction
+from ._base import N_ARM, Estimator, EstimatorInputs, EstimatorStats, Frame, check_friction
 
 MAX_REJECTED_IN_A_ROW = 3
 """Readings of one kind rejected in a row before the next is accepted whatever its innovation
@@ -86,7 +86,7 @@ class EkfSettings:
             raise ParameterError("gate_probability", self.gate_probability, "in (0, 1)")
 
 
-class ExtendedKalmanFilter(StateEstimate):
+class ExtendedKalmanFilter(Estimator):
     """EKF of the arm and pendulum state (built once; :meth:`reset`, then predict / update).
 
     Time advances in steps of ``dt`` (the loop's period); readings arrive at step instants,
@@ -219,6 +219,11 @@ class ExtendedKalmanFilter(StateEstimate):
         configuration, compared across the pole (two components, valid at any tilt).
         """
         return self._late(t_taken, np.asarray(direction, dtype=float), direction=True)
+
+    @property
+    def covariance(self) -> np.ndarray:
+        """Covariance of the estimate ``z`` (a view)."""
+        return self.P
 
     @property
     def unmodelled_torque(self) -> np.ndarray:
@@ -364,3 +369,10 @@ class ExtendedKalmanFilter(StateEstimate):
         np.add(self.P, self.P.T, out=self._tmp)
         np.multiply(self._tmp, 0.5, out=self.P)
         return True
+
+
+def build_ekf(inputs: EstimatorInputs) -> ExtendedKalmanFilter:
+    """The EKF with the noise levels and friction of ``inputs`` (the registry's builder)."""
+    settings = EkfSettings(joint_noise=inputs.joint_noise, pendulum_noise=inputs.frame_noise,
+                           damping=inputs.damping, coulomb=inputs.coulomb)  # fmt: skip
+    return ExtendedKalmanFilter(inputs.model, settings, inputs.dt)

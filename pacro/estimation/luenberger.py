@@ -16,7 +16,7 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
-from ._base import N_ARM, EstimatorStats, StateEstimate, check_friction
+from ._base import N_ARM, Estimator, EstimatorInputs, EstimatorStats, check_friction
 
 
 @dataclass(frozen=True)
@@ -47,7 +47,7 @@ class LuenbergerSettings:
                 raise ParameterError(name, value, "a finite number >= 0")
 
 
-class LuenbergerObserver(StateEstimate):
+class LuenbergerObserver(Estimator):
     """Model prediction + constant-gain correction (built once; the EKF's interface).
 
     Args:
@@ -118,3 +118,9 @@ class LuenbergerObserver(StateEstimate):
         self._correct(np.asarray(hinges, dtype=float), slice(N_ARM, self.n), False)
         self.stats.frame_updates += 1
         return True
+
+
+def build_luenberger(inputs: EstimatorInputs) -> LuenbergerObserver:
+    """The lab's observer, its gains, with the friction of ``inputs`` (the registry's builder)."""
+    settings = LuenbergerSettings(damping=inputs.damping, coulomb=inputs.coulomb)
+    return LuenbergerObserver(inputs.model, settings, dt=inputs.dt)

@@ -78,7 +78,7 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     both = merged[merged["_merge"] == "both"].copy()  # one block: cheap to add columns to
     if both.empty:
         raise OutputError(str(folder_b), f"no run in common with {folder_a}")
-    # One rule (pacro.control.outcome): a fall is a fall; a failed run is counted apart.
+    # One rule (pacro.runs.outcome): a fall is a fall; a failed run is counted apart.
     oa = outcomes(both.rename(columns=lambda c: c.removesuffix("_a")))
     ob = outcomes(both.rename(columns=lambda c: c.removesuffix("_b")))
     fa, fb = oa == "fell", ob == "fell"

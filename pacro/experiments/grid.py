@@ -6,7 +6,7 @@ import hashlib
 import itertools
 import json
 from collections.abc import Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
@@ -16,19 +16,17 @@ from ..control import (
     PMPC_FORMULATIONS,
     STRATEGIES,
     CircleTask,
-    Disturbances,
     FigureEightTask,
     MpcSettings,
-    PlantSettings,
     Push,
     RunConfig,
-    SensingSettings,
     SetpointTask,
     SpiralTask,
     Task,
 )
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import CONFIGURATIONS, PRESETS, REPORT_CONFIGURATIONS
+from ..rig import build_groups, run_settings
 
 PATH_SHAPES: tuple[str, ...] = ("circle", "spiral", "figure-eight")
 """Moving-path tasks of ``pacro sweep paths``."""
@@ -161,6 +159,9 @@ class RunSpec:
         push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
         push_axis: Its world direction.
         push_time: When [s].
+        settings: Any other setting of the run's setup by its option name
+            (:func:`pacro.rig.run_settings`, e.g. ``(("marker_dropout", 0.1),)``): a setting
+            added later needs no field here.
     """
 
     task: str = "setpoint"
@@ -196,12 +197,13 @@ class RunSpec:
     push_impulse: float = 0.0  # [N s]
     push_axis: str = "x"
     push_time: float = 1.0  # [s]
+    settings: tuple[tuple[str, object], ...] = ()
 
     def __post_init__(self) -> None:
         for name, value, choices in (
             ("task", self.task, TASK_KINDS),
             ("configuration", self.configuration, tuple(CONFIGURATIONS)),
-            ("controller", self.controller, CONTROLLERS),
+            ("controller", self.controller, tuple(CONTROLLERS)),
             ("strategy", self.strategy, STRATEGIES),
             ("preset", self.preset, PRESETS),
             ("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS),
@@ -266,22 +268,29 @@ class RunSpec:
                            compute_delay=self.compute_delay)  # fmt: skip
 
     def run_config(self) -> RunConfig:
-        """The run settings, exactly as ``pacro run-*`` builds them from the same options."""
-        pushes = (Push(self.push_time, self.push_impulse, self.push_axis),) \
-            if self.push_impulse else ()  # fmt: skip
+        """The run settings, exactly as ``pacro run-*`` builds them from the same options.
+
+        Each setting of the run's setup (:func:`pacro.rig.run_settings`) is taken from the
+        spec's field of its name, or from :attr:`settings`, else left at its default.
+        """
+        own = {f.name for f in fields(self)}
+        extra = dict(self.settings)
+        by_option = {s.option: s for s in run_settings()}
+        unknown = sorted(set(extra) - set(by_option))
+        if unknown:
+            raise UnknownNameError("setting", unknown[0], tuple(by_option))
+        values: dict[str, dict[str, object]] = {}
+        for s in by_option.values():
+            if s.option in extra:
+                values.setdefault(s.group, {})[s.field] = extra[s.option]
+            elif s.spec in own:
+                values.setdefault(s.group, {})[s.field] = getattr(self, s.spec)
+        if self.push_impulse:
+            values.setdefault("disturbances", {})["pushes"] = (
+                Push(self.push_time, self.push_impulse, self.push_axis),)
         return RunConfig(configuration=self.configuration, preset=self.preset,
                          controller=self.controller, mpc=self.mpc_settings(),
-                         duration=self.duration,
-                         plant=PlantSettings(self.plant_pendulum_mass,
-                                             self.plant_pendulum_length, self.plant_friction),
-                         sensing=SensingSettings(joint_noise=self.joint_noise,
-                                                 pendulum_rate_hz=self.pendulum_rate_hz,
-                                                 pendulum_latency_s=self.pendulum_latency_s,
-                                                 seed=self.noise_seed, markers=self.markers,
-                                                 marker_noise=self.marker_noise,
-                                                 estimator=self.estimator,
-                                                 estimator_friction=self.estimator_friction),
-                         disturbances=Disturbances(self.delay_steps, pushes))  # fmt: skip
+                         duration=self.duration, **build_groups(values))  # fmt: skip
 
 
 _LATER_FIELDS = {
@@ -289,7 +298,7 @@ _LATER_FIELDS = {
     "joint_noise": 0.0, "noise_seed": 0, "pmpc_formulation": "pacro", "pendulum_rate_hz": None,
     "pendulum_latency_s": 0.0, "delay_steps": 0, "markers": None, "marker_noise": 0.0,
     "estimator": None, "estimator_friction": None, "compute_delay": 0,
-    "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0,
+    "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0, "settings": (),
 }  # fmt: skip
 
 

@@ -1,4 +1,4 @@
-"""The outcome of every record of a sweep, by the one rule of :mod:`pacro.control.outcome`.
+"""The outcome of every record of a sweep, by the one rule of :mod:`pacro.runs.outcome`.
 
 Records made before they stored an ``outcome`` get it from their status, tilt and error.
 """
@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import pandas as pd
 
-from ..control.outcome import classify
+from ..runs.outcome import classify
 
 
 def outcomes(frame: pd.DataFrame) -> pd.Series:

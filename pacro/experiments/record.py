@@ -83,7 +83,7 @@ def execute(spec: RunSpec, save_root: str | None = None) -> dict:
             ``save_root/KEY``, as ``pacro run-* --out`` would.
     """
     from ..control import run, save_run
-    from ..control.simulation import route_mujoco_warnings
+    from ..rig import route_mujoco_warnings
 
     route_mujoco_warnings()
     probe = host_probe_ms()

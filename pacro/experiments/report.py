@@ -30,7 +30,7 @@ def _balanced(frame: pd.DataFrame) -> pd.DataFrame:
 def cell_table(frame: pd.DataFrame, by: list[str] | None = None) -> pd.DataFrame:
     """Per cell: runs, outcomes, mean errors of the runs that did not fall, solver time.
 
-    Outcomes (falls, crashes, misses, failures) follow :mod:`pacro.control.outcome`;
+    Outcomes (falls, crashes, misses, failures) follow :mod:`pacro.runs.outcome`;
     ``P(fall)`` and ``P(crash)`` are their share of the cell's runs with the 95 % Wilson
     interval (over the replicas of a ``--replicas`` grid); deadline misses are per 10^4 solves.
 

@@ -1,6 +1,6 @@
 """The rig sweep (issue 24): the lab's WAM conditions, latency and computation delay scanned.
 
-``rig_grid``: under the ``lab`` preset (:mod:`pacro.control.rig`), pendulum latency 0 to 20 ms
+``rig_grid``: under the ``lab`` preset (:data:`pacro.rig.RIG_PRESETS`), pendulum latency 0 to 20 ms
 x {hold (distance 0), headline, circle, spiral} x {mpc, pmpc, lqr} x seeds; computation delay
 0 to 10 steps on the headline; and experiment 1's 18 setpoints x 4 configurations at H 20, f 4
 for the three controllers. Every preset value is an explicit field of each run's spec.
@@ -9,27 +9,32 @@ for the three controllers. Every preset value is an explicit field of each run's
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import fields
 
-from ..control.rig import rig_options
 from ..models import REPORT_CONFIGURATIONS
+from ..rig import get_preset, run_settings
 from .grid import REPORT_SETPOINTS, RunSpec, _unique
 
 RIG_LATENCIES: tuple[float, ...] = (0.0, 0.004, 0.008, 0.012, 0.016, 0.02)  # [s]
 RIG_COMPUTE_DELAYS: tuple[int, ...] = (0, 1, 2, 5, 10)  # [steps]
 RIG_CONTROLLERS: tuple[str, ...] = ("mpc", "pmpc", "lqr")
 
-_SPEC_FIELDS = {  # run option of the preset -> RunSpec field
-    "markers": "markers", "pendulum_rate": "pendulum_rate_hz", "marker_noise": "marker_noise",
-    "pendulum_latency": "pendulum_latency_s", "joint_noise": "joint_noise",
-    "plant_friction": "plant_friction", "delay_steps": "delay_steps",
-    "compute_delay": "compute_delay", "estimator": "estimator",
-    "estimator_friction": "estimator_friction",
-}  # fmt: skip
-
-
 def rig_fields(name: str = "lab") -> dict[str, object]:
-    """The preset as RunSpec fields."""
-    return {_SPEC_FIELDS[k]: v for k, v in rig_options(name).items()}
+    """The preset as RunSpec fields (each override under its setting's spec name)."""
+    setting = {(s.group, s.field): s for s in run_settings()}
+    own = {f.name for f in fields(RunSpec)}
+    out: dict[str, object] = {}
+    extra = []
+    for group, field, value in get_preset(name).overrides:
+        if (group, field) == ("mpc", "compute_delay"):
+            out["compute_delay"] = value
+        elif setting[(group, field)].spec in own:
+            out[setting[(group, field)].spec] = value
+        else:  # a setting without a field of its own, by its option name
+            extra.append((setting[(group, field)].option, value))
+    if extra:
+        out["settings"] = tuple(extra)
+    return out
 
 
 def _tasks() -> dict[str, dict]:

@@ -144,7 +144,8 @@ class ResultStore:
         # Settings added after a record was made are at their default there.
         filled = {name: (frame[name].where(frame[name].notna(), default)
                          if default is not None else frame[name])
-                  if name in frame.columns else default
+                  if name in frame.columns else
+                  ([default] * len(frame) if isinstance(default, tuple) else default)
                   for name, default in _LATER_FIELDS.items()}  # fmt: skip
         frame = frame.assign(**filled)
         first = [c for c in FIRST_COLUMNS if c in frame.columns]

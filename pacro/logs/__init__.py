@@ -8,13 +8,10 @@ armature and offsets to them.
 
 from __future__ import annotations
 
-import os
-
-from ..exceptions import UnknownNameError
-from . import lab_wam, pacro_log
 from ._base import RobotLog
 from .corrections import Corrections, check_corrections
 from .dynamics import DynamicsComparison, compare
+from .formats import FORMATS, LogFormat, read_log
 from .identify import Identification, identify, residual_rms
 from .measure import (
     LAB_PUBLISHED,
@@ -27,22 +24,6 @@ from .measure import (
 )
 from .output import format_log_run, save_log_run
 
-FORMATS: dict[str, object] = {lab_wam.NAME: lab_wam, pacro_log.NAME: pacro_log}
-"""Log readers by format name."""
-
-
-def read_log(path: str | os.PathLike, format: str = "lab-wam") -> RobotLog:  # noqa: A002
-    """Read a log with the reader of ``format``.
-
-    Raises:
-        UnknownNameError: Unknown format (lists the formats).
-        LogFileError: The file is missing or malformed.
-    """
-    if format not in FORMATS:
-        raise UnknownNameError("log format", format, FORMATS)
-    return FORMATS[format].read(path)
-
-
 __all__ = [
     "FORMATS",
     "LAB_PUBLISHED",
@@ -50,6 +31,7 @@ __all__ = [
     "DynamicsComparison",
     "Identification",
     "ImportSettings",
+    "LogFormat",
     "LogKinematics",
     "LogModel",
     "LogRun",

@@ -109,13 +109,23 @@ def npz_arrays(path: str, names: tuple[str, ...]) -> dict[str, np.ndarray]:
     """
     if not Path(path).is_file():
         raise LogFileError(path, "no such file")
+    what = f"a log is an .npz archive with the arrays {', '.join(names)}"
+    if Path(path).stat().st_size == 0:
+        raise LogFileError(path, f"the file is empty; {what}")
     try:
-        with np.load(path, allow_pickle=False) as data:
+        data = np.load(path, allow_pickle=False)
+    except (OSError, ValueError, EOFError) as e:  # numpy's messages talk of pickles
+        raise LogFileError(path, f"not an .npz archive (nor any file numpy reads); {what}"
+                           ) from e  # fmt: skip
+    if not isinstance(data, np.lib.npyio.NpzFile):
+        raise LogFileError(path, f"a single .npy array, not an archive; {what}")
+    try:
+        with data:
             present = list(data.files)
             missing = [n for n in names if n not in present]
             if missing:
                 raise LogFileError(path, f"no array {', '.join(map(repr, missing))} (it has: "
                                          f"{', '.join(present) or 'none'})")  # fmt: skip
             return {n: np.asarray(data[n]) for n in names}
-    except (OSError, ValueError) as e:
-        raise LogFileError(path, f"not a readable .npz file ({e})") from e
+    except (OSError, ValueError, EOFError) as e:
+        raise LogFileError(path, f"unreadable arrays ({e}); {what}") from e

@@ -15,11 +15,20 @@ import pinocchio as pin
 
 from .._numbers import is_finite
 from .._provenance import provenance
-from ..control.metrics import torque_metrics
-from ..control.simulation import FALL_ANGLE_DEG, SimulationRecord
-from ..control.trajectories import REFERENCE_FORMATS, load_reference
 from ..exceptions import ParameterError, UnknownNameError
-from ..models import LAB_PENDULUM, ModelOptions, get_configuration, load_pinocchio, preset_params
+from ..models import (
+    LAB_PENDULUM,
+    N_ARM,
+    ModelOptions,
+    get_configuration,
+    hinge_angles,
+    load_pinocchio,
+    preset_params,
+)
+from ..runs.metrics import torque_metrics
+from ..runs.outcome import classify
+from ..runs.record import FALL_ANGLE_DEG, SimulationRecord
+from ..tasks import REFERENCE_FORMATS, load_reference
 from ._base import RobotLog
 
 LAB_PUBLISHED = {"hold": 4.9225e-4, "tracking": 3.2270e-2}
@@ -89,7 +98,8 @@ class ImportSettings:
 
     def __post_init__(self) -> None:
         if self.reference_format is not None and self.reference_format not in REFERENCE_FORMATS:
-            raise UnknownNameError("reference format", self.reference_format, REFERENCE_FORMATS)
+            raise UnknownNameError("reference format", self.reference_format,
+                                  tuple(REFERENCE_FORMATS))
         if self.reference_start is not None and not (is_finite(self.reference_start)
                                                      and self.reference_start >= 0):  # fmt: skip
             raise ParameterError("reference_start", self.reference_start, "a number >= 0 [s]")
@@ -100,7 +110,10 @@ class ImportSettings:
         """The reference's format for a log of ``log_format``."""
         if self.reference_format is not None:
             return self.reference_format
-        return "lab-wam" if log_format == "lab-wam" else "rows"
+        from .formats import FORMATS
+
+        entry = FORMATS.get(log_format)
+        return "rows" if entry is None else entry.reference_format
 
 
 class LogKinematics:
@@ -136,12 +149,12 @@ class LogKinematics:
         pivot, hinges = np.empty((n, 3)), np.empty((n, 2))
         q = np.zeros(self.pin_model.nq)
         for i in range(n):
-            q[:4] = q_arm[i]
+            q[:N_ARM] = q_arm[i]
             self._forward(q)
             frame = self.data.oMf[self._base]
             pivot[i] = frame.translation
             d = frame.rotation.T @ direction[i]  # Rx(a) Ry(b) e_z = (sin b, -sin a cos b, ...)
-            hinges[i] = (math.atan2(-d[1], d[2]), math.asin(max(-1.0, min(1.0, d[0]))))
+            hinges[i] = hinge_angles(d)
         return pivot, pivot + self.model.pendulum_length * direction, hinges
 
 
@@ -196,6 +209,12 @@ class LogRun:
         """The pole tilted beyond the fall angle somewhere in the log."""
         return self.max_angle_deg > FALL_ANGLE_DEG
 
+    @property
+    def outcome(self) -> str:
+        """How the log ended, by the rule of every run (:func:`pacro.runs.classify`)."""
+        kind = "setpoint" if self.kind == "hold" else "path"
+        return classify(self.fell, kind, self.angle_error_deg, self.position_error_m)
+
     def summary(self) -> dict:
         """JSON-ready figures, with keys shared with a simulated run's ``summary.json``."""
         s, m = self.settings, self.settings.model
@@ -213,7 +232,7 @@ class LogRun:
             "torque_saturation": list(self.torque_saturation),
             "torque_range_nm": [list(r) for r in self.torque_range_nm],
             "fell": self.fell,
-            "outcome": "fell" if self.fell else "balanced",
+            "outcome": self.outcome,
             "reason": "",
             "window_s": list(self.window_s),
             "reference_start_s": self.reference_start_s,

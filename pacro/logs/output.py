@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from ..control.output import write_arrays, write_summary
+from ..runs.folder import write_arrays, write_summary
 from .measure import LogRun
 
 
@@ -18,8 +18,8 @@ def save_log_run(run: LogRun, out_dir: str | Path, plots: bool = True) -> list[P
     Returns:
         The files written.
     """
-    from ..control.plots import plot_record
-    from ..viz.page import write_run_page
+    from ..runs.page import write_run_page
+    from ..runs.plots import plot_record
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -9,6 +9,7 @@ from .configurations import (
     get_configuration,
 )
 from .conventions import CONVENTIONS, LAB_PENDULUM, Conventions, get_conventions
+from .hinges import hinge_angles
 from .joint_params import JointParams, read_joint_params
 from .loaders import (
     ModelFiles,
@@ -27,6 +28,7 @@ from .wam import (
     FRAMES,
     IDENTIFIED_FRICTION,
     MOUNTS,
+    N_ARM,
     PENDULUM_JOINTS,
     PRESETS,
     TORQUE_LIMITS,
@@ -51,6 +53,7 @@ __all__ = [
     "IDENTIFIED_FRICTION",
     "ModelOptions",
     "MOUNTS",
+    "N_ARM",
     "PENDULUM_JOINTS",
     "PRESETS",
     "TORQUE_LIMITS",
@@ -70,6 +73,7 @@ __all__ = [
     "configurations_for",
     "generate",
     "get_configuration",
+    "hinge_angles",
     "load_mujoco",
     "load_mujoco_xml",
     "load_pinocchio",

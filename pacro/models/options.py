@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from .._numbers import is_finite
+from .._vocabulary import option
 from ..exceptions import ParameterError, UnknownNameError
 from .joint_params import JointParams, is_params_file, read_joint_params
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
@@ -55,26 +56,33 @@ def friction_params(value: str) -> JointParams:
 class ModelOptions:
     """Changes to a preset's model; ``None`` keeps the preset's value.
 
+    ``friction`` names the lab's viscous and Coulomb friction (``identified``) or a
+    ``*.json`` file of ``pacro identify`` (its damping, Coulomb friction and armature per
+    joint). The entries below are also the run commands' ``--help``.
+
     Attributes:
         pendulum_length: Pendulum length [m].
         pendulum_mass: Pendulum mass [kg].
         pendulum_radius: Pendulum radius [m].
-        torque_limits: Source of the J1..J4 torque limits (a key of ``TORQUE_LIMITS``).
-        friction: ``"none"``, ``"identified"`` (the lab's viscous and Coulomb friction) or
-            a ``*.json`` file of ``pacro identify`` (its damping, Coulomb friction and armature
-            per joint).
+        torque_limits: Source of the J1..J4 torque limits [default: the preset's].
+        friction: Joint friction of planner and plant: none, identified or a file of pacro
+            identify [default: the preset's].
         armature: Rotor inertia added on each arm joint [kg m^2].
         markers: Motion-capture marker sites on the pendulum, evenly from 40 % to 100 % of
             its length (``None``: the preset's, none).
     """
 
-    pendulum_length: float | None = None  # [m]
-    pendulum_mass: float | None = None  # [kg]
-    pendulum_radius: float | None = None  # [m]
-    torque_limits: str | None = None
-    friction: str | None = None
-    armature: float | None = None  # [kg m^2]
-    markers: int | None = None
+    pendulum_length: float | None = field(default=None,  # [m]
+                     metadata=option(low=0, low_open=True))
+    pendulum_mass: float | None = field(default=None,  # [kg]
+                   metadata=option(low=0, low_open=True))
+    pendulum_radius: float | None = field(default=None,  # [m]
+                     metadata=option(low=0, low_open=True))
+    torque_limits: str | None = field(default=None,
+                                      metadata=option(choices=lambda: sorted(TORQUE_LIMITS)))
+    friction: str | None = field(default=None, metadata=option(metavar="NAME|PARAMS.json"))
+    armature: float | None = field(default=None, metadata=option(cli=False))  # [kg m^2]
+    markers: int | None = field(default=None, metadata=option(cli=False))
 
     def __post_init__(self) -> None:
         if self.markers is not None and not (isinstance(self.markers, int)

@@ -27,6 +27,8 @@ MOUNTS: tuple[str, ...] = ("standard", "rotated")
 """Base mounts: upright, or the base rotated by -90 degrees about the world x axis."""
 
 ARM_JOINTS: tuple[str, ...] = ("shoulder_yaw", "shoulder_pitch", "shoulder_roll", "elbow")
+N_ARM = len(ARM_JOINTS)
+"""Actuated arm joints (the model's last two joints are the passive hinges)."""
 PENDULUM_JOINTS: tuple[str, ...] = ("pendulum_x", "pendulum_y")
 FRAMES: tuple[str, ...] = ("ee", "pendulum_base", "pendulum_tip")
 """Named frames: tool flange (bottom of the base plate), pendulum pivot, pendulum tip."""

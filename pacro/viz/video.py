@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-import json
 import math
 import os
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -15,6 +15,7 @@ from .._gl import backend
 from .._io import check_writable_file
 from ..exceptions import ModelFileError, ParameterError, RenderError
 from ..models import ModelOptions, get_configuration, load_mujoco, preset_params
+from ..runs.folder import RunData, load_run
 
 FORMATS = (".mp4", ".gif")
 TRACE_SEGMENTS = 150
@@ -44,46 +45,6 @@ class VideoSettings:
             value = getattr(self, name)
             if not (isinstance(value, int) and 16 <= value <= 4096 and value % 16 == 0):
                 raise ParameterError(name, value, "a multiple of 16 in [16, 4096] px")
-
-
-@dataclass(frozen=True)
-class RunData:
-    """A saved run folder, as the renderers need it.
-
-    Attributes:
-        folder: The folder.
-        summary: ``summary.json``.
-        arrays: ``run.npz`` (t, q, tip, tip_target, angle_deg, ...).
-    """
-
-    folder: Path
-    summary: dict
-    arrays: dict
-
-    @property
-    def duration(self) -> float:
-        """Recorded time [s]."""
-        t = self.arrays["t"]
-        return float(t[-1] - t[0] + (t[1] - t[0])) if t.size > 1 else 0.0
-
-
-def load_run(folder: str | os.PathLike) -> RunData:
-    """Read ``summary.json`` and ``run.npz`` of a run folder.
-
-    Raises:
-        ModelFileError: The folder is not a run folder (names the missing file).
-    """
-    folder = Path(folder)
-    for name in ("summary.json", "run.npz"):
-        if not (folder / name).is_file():
-            raise ModelFileError(str(folder), f"no {name}: not a run folder (pacro run-* --out)")
-    try:
-        summary = json.loads((folder / "summary.json").read_text())
-        with np.load(folder / "run.npz") as data:
-            arrays = {k: data[k] for k in data.files}
-    except (ValueError, OSError) as e:
-        raise ModelFileError(str(folder), f"unreadable run files ({e})") from e
-    return RunData(folder, summary, arrays)
 
 
 def scene_model(run: RunData) -> mujoco.MjModel:
@@ -165,8 +126,11 @@ def frames(run: RunData, settings: VideoSettings):
 
 
 def render_run(folder: str | os.PathLike, out: str | os.PathLike | None = None,
-               settings: VideoSettings | None = None) -> Path:  # fmt: skip
+               settings: VideoSettings | None = None,
+               progress: Callable[[int, int], None] | None = None) -> Path:  # fmt: skip
     """Render a saved run to ``out`` (``.mp4`` or ``.gif``; default ``FOLDER/run.mp4``).
+
+    ``progress(done, total)`` is called after each frame (e.g. to move a progress bar).
 
     Returns:
         The video file, written atomically.
@@ -193,9 +157,12 @@ def render_run(folder: str | os.PathLike, out: str | os.PathLike | None = None,
         else:
             writer = imageio.get_writer(tmp, fps=settings.fps, codec="libx264", quality=7,
                                         pixelformat="yuv420p", macro_block_size=16)  # fmt: skip
+        total = int(round(run.duration * settings.fps))
         with writer:
-            for frame in frames(run, settings):
+            for done, frame in enumerate(frames(run, settings), start=1):
                 writer.append_data(frame)
+                if progress is not None:
+                    progress(done, total)
         os.replace(tmp, out)
     finally:
         tmp.unlink(missing_ok=True)

@@ -16,9 +16,10 @@ import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import CONFIGURATIONS, MOUNTS, get_configuration, load_mujoco, preset_params
+from ..runs.folder import load_run
 from . import _studio_web
 from ._studio_web import LOOPBACK, check_host, is_loopback
-from .video import load_run, scene_model
+from .video import scene_model
 
 __all__ = ["LOOPBACK", "check_host", "is_loopback", "view"]
 

@@ -8,8 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from .._io import write_atomic
-from .run import RunResult
-from .simulation import SimulationRecord
+from .record import RunLike, SimulationRecord
 
 
 def _save(fig, path: Path) -> Path:
@@ -23,7 +22,7 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def plot_run(result: RunResult, out_dir: Path) -> list[Path]:
+def plot_run(result: RunLike, out_dir: Path) -> list[Path]:
     """Tip vs target per axis, pendulum angle, torques with limits, and a 3-D trace for paths."""
     plan = result.preplan
     return plot_record(result.record, Path(out_dir), result.torque_limits, result.task.kind,

@@ -13,7 +13,6 @@ follow from it in the frame the hinges turn in, at the arm's joint reading.
 
 from __future__ import annotations
 
-import math
 from collections import deque
 from dataclasses import dataclass
 
@@ -23,6 +22,7 @@ import pinocchio as pin
 from .._numbers import is_finite
 from ..estimation import Frame
 from ..exceptions import ParameterError, UnknownNameError
+from ..models import hinge_angles
 from ..models.options import marker_fractions
 
 NOISE_LAWS: tuple[str, ...] = ("uniform-direction", "gaussian")
@@ -96,18 +96,6 @@ def line_direction(points: np.ndarray, fractions: np.ndarray) -> np.ndarray:
     if float(np.dot(centred @ d, fractions - fractions.mean())) < 0:
         d = -d
     return d
-
-
-def hinge_angles(direction_local: np.ndarray) -> tuple[float, float]:
-    """The two hinge angles [rad] that point the pole along ``direction_local``.
-
-    ``direction_local`` is the pole's unit direction in the frame the first hinge turns in
-    (hinge x, then hinge y; the pole along z at zero): d = Rx(a) Ry(b) e_z =
-    (sin b, -sin a cos b, cos a cos b).
-    """
-    b = math.asin(max(-1.0, min(1.0, float(direction_local[0]))))
-    a = math.atan2(-float(direction_local[1]), float(direction_local[2]))
-    return a, b
 
 
 class MotionCapture:

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..exceptions import ParameterError, UnknownNameError
 from . import trajectories as tr
+from .references import REFERENCE_FORMATS, load_reference
 
 
 @dataclass(frozen=True)
@@ -134,8 +135,8 @@ class FileTask:
     loops: int = 4
 
     def __post_init__(self) -> None:
-        if self.format not in tr.REFERENCE_FORMATS:
-            raise UnknownNameError("trajectory format", self.format, tr.REFERENCE_FORMATS)
+        if self.format not in tuple(REFERENCE_FORMATS):
+            raise UnknownNameError("trajectory format", self.format, tuple(REFERENCE_FORMATS))
         if not (isinstance(self.loops, int) and self.loops >= 1):
             raise ParameterError("loops", self.loops, "an integer >= 1")
 
@@ -143,7 +144,7 @@ class FileTask:
         """The trajectory read from the file, resampled to ``dt`` (``duration`` is the file's)."""
         if self.format == "rows":
             return tr.load_trajectory(Path(self.path), p0 if self.relative else None, dt)
-        t_in, offsets = tr.load_reference(self.path, self.format, self.loops)
+        t_in, offsets = load_reference(self.path, self.format, self.loops)
         t = np.arange(int(round(t_in[-1] / dt)) + 1) * dt
         p = np.column_stack([np.interp(t, t_in, offsets[:, i]) for i in range(3)])
         return tr.Trajectory(f"{self.format} reference {Path(self.path).name}", t,

@@ -1,9 +1,9 @@
-"""What the controller reads on the rig: joint encoders and motion capture through an EKF.
+"""What the controller reads on the rig: joint encoders and motion capture through an estimator.
 
 :class:`EstimatedSensing` is the loop's sensor when the pendulum comes from motion capture or
 an estimator is asked for: the arm's encoders (noise, quantisation) every step, the pole's
-markers at their own rate and latency (:mod:`pacro.control.mocap`), fused by
-:class:`~pacro.estimation.ExtendedKalmanFilter` with the torques the actuators were commanded.
+markers at their own rate and latency (:mod:`pacro.rig.mocap`), fused by the
+estimator of :data:`~pacro.estimation.ESTIMATORS` with the torques the actuators were commanded.
 """
 
 from __future__ import annotations
@@ -15,17 +15,13 @@ from dataclasses import replace
 import numpy as np
 import pinocchio as pin
 
-from ..estimation import (
-    EkfSettings,
-    ExtendedKalmanFilter,
-    LuenbergerObserver,
-    LuenbergerSettings,
-)
+from ..estimation import EstimatorInputs, make_estimator
+from ..models import N_ARM
 from ..models.options import friction_params
+from .encoders import Sensor
 from .mocap import MotionCapture
-from .plant import SensingSettings, Sensor
+from .settings import SensingSettings
 
-N_ARM = 4
 JOINT_NOISE_FLOOR = 5e-5
 """The filter's joint noise when the readings have none [rad]: the one-step prediction of an
 exact reading is not exact (the plant is MuJoCo, not the planner's model)."""
@@ -69,12 +65,9 @@ class EstimatedSensing:
         if sensing.estimator_friction not in (None, "none"):
             jp = friction_params(sensing.estimator_friction)
             friction = {"damping": jp.damping, "coulomb": jp.coulomb}
-        if sensing.resolved_estimator == "luenberger":
-            self.filter = LuenbergerObserver(model, LuenbergerSettings(**friction), dt=dt)
-        else:
-            self.filter = ExtendedKalmanFilter(model, EkfSettings(
-                joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
-                pendulum_noise=frame_angle_noise(sensing, pole), **friction), dt)  # fmt: skip
+        self.filter = make_estimator(sensing.resolved_estimator, EstimatorInputs(
+            model, dt, joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
+            frame_noise=frame_angle_noise(sensing, pole), **friction))  # fmt: skip
         self._out = np.zeros(2 * nq)
         self.times: list[float] = []
 

@@ -1,0 +1,59 @@
+"""Named rig presets: what a real setup gives the controller, as settings overrides.
+
+``lab``: the lab's WAM (``rig.md``): the pole seen by 4 markers at 120 Hz with 1 mm of noise
+and 8 ms of latency, 5e-4 rad of joint noise, the identified damping and Coulomb friction in
+the plant only, torques one step late, one step of computation delay, the EKF with the
+identified friction in its model (as the lab's observer; the planner has none). A preset keeps
+the task's configuration and pendulum; every option given beside it wins.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+from .._registry import lookup
+
+
+@dataclass(frozen=True)
+class RigPreset:
+    """A named setup: values of settings fields, by the run configuration's group.
+
+    Attributes:
+        name: The preset's name (``--rig NAME``).
+        overrides: ``(group, field, value)``: ``group`` a field of the run configuration
+            (``plant``, ``sensing``, ``disturbances``, ``mpc``), ``field`` one of its
+            dataclass's fields.
+    """
+
+    name: str
+    overrides: tuple[tuple[str, str, object], ...]
+
+    def apply(self, config, keep: frozenset[tuple[str, str]] = frozenset()):
+        """``config`` (any dataclass with these groups) with the overrides not in ``keep``."""
+        groups: dict[str, dict[str, object]] = {}
+        for group, name, value in self.overrides:
+            if (group, name) not in keep:
+                groups.setdefault(group, {})[name] = value
+        return replace(config, **{g: replace(getattr(config, g), **values)
+                                  for g, values in groups.items()})  # fmt: skip
+
+
+LAB = RigPreset("lab", (
+    ("sensing", "markers", 4), ("sensing", "pendulum_rate_hz", 120.0),
+    ("sensing", "marker_noise", 1e-3), ("sensing", "pendulum_latency_s", 0.008),
+    ("sensing", "joint_noise", 5e-4), ("plant", "friction", "identified"),
+    ("disturbances", "delay_steps", 1), ("mpc", "compute_delay", 1),
+    ("sensing", "estimator", "ekf"), ("sensing", "estimator_friction", "identified"),
+))  # fmt: skip
+
+RIG_PRESETS: dict[str, RigPreset] = {LAB.name: LAB}
+"""The presets by name."""
+
+
+def get_preset(name: str) -> RigPreset:
+    """The preset ``name``.
+
+    Raises:
+        UnknownNameError: No such preset (lists them).
+    """
+    return lookup(RIG_PRESETS, "rig", name)
