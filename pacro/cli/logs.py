@@ -8,6 +8,7 @@ from pathlib import Path
 import click
 
 from ._errors import _handle_errors
+from ._paths import LOG_PATH
 from ._run_options import RegistryChoice, names_of
 
 
@@ -46,7 +47,10 @@ def log_group() -> None:
 
 
 @log_group.command("import")
-@click.argument("log_file", metavar="LOG", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("log_file", metavar="[LOG]", type=LOG_PATH, required=False)
+@click.option("--example", type=RegistryChoice(names_of("logs", "EXAMPLES")), default=None,
+              help="One of the lab's real logs pacro ships (hold: 40 s balancing; eight: 65 s "
+                   "tracking the figure eight, with its reference) instead of LOG.")
 @_format_option
 @click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
               help="Reference of tip offsets from the nominal tip (a tracking log).")
@@ -62,13 +66,26 @@ def log_group() -> None:
               required=True, help="Run folder to write (as pacro run-* --out).")
 @click.option("--plots/--no-plots", default=True, show_default=True)
 @_handle_errors
-def log_import(log_file: Path, fmt: str, reference: Path | None, reference_format: str | None,
+def log_import(log_file: Path | None, example: str | None, fmt: str, reference: Path | None,
+               reference_format: str | None,
                reference_start: float | None, loops: int | None, configuration: str,
                pendulum_length: float, pendulum_mass: float, out_dir: Path,
                plots: bool) -> None:  # fmt: skip
-    """Read a real log and write it as a run folder: tip, target, errors, torques, plots."""
+    """Read a real log and write it as a run folder: tip, target, errors, torques, plots.
+
+    LOG is a file, or example:hold / example:eight (the lab's logs, shipped with pacro).
+    """
     from .._io import check_writable_dir
     from ..logs import ImportSettings, format_log_run, measure_log, read_log, save_log_run
+
+    if (log_file is None) == (example is None):
+        raise click.UsageError("give the log as LOG or as --example NAME, not both")
+    if example is not None:
+        from ..logs import example as shipped
+
+        log_file = shipped(example).log
+        if reference is None:
+            reference = shipped(example).reference
 
     settings = ImportSettings(model=_log_model(configuration, pendulum_length, pendulum_mass),
                               reference=None if reference is None else str(reference),
@@ -87,7 +104,7 @@ def log_import(log_file: Path, fmt: str, reference: Path | None, reference_forma
 
 
 @click.command("validate-log")
-@click.argument("log_file", metavar="LOG", type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("log_file", metavar="LOG", type=LOG_PATH)
 @_format_option
 @click.option("--friction", "frictions", multiple=True, default=("none", "identified"),
               show_default=True, metavar="NAME|PARAMS.json",
@@ -127,11 +144,9 @@ def validate_log(log_file: Path, fmt: str, frictions: tuple[str, ...], cutoff: f
 
 
 @click.command("identify")
-@click.argument("log_files", metavar="LOG...", nargs=-1, required=True,
-                type=click.Path(dir_okay=False, path_type=Path))
+@click.argument("log_files", metavar="LOG...", nargs=-1, required=True, type=LOG_PATH)
 @_format_option
-@click.option("--test", "test_files", multiple=True, metavar="LOG",
-              type=click.Path(dir_okay=False, path_type=Path),
+@click.option("--test", "test_files", multiple=True, metavar="LOG", type=LOG_PATH,
               help="Held-out log to test the fit on (repeatable).")
 @click.option("--cutoff", type=float, default=4.0, show_default=True,
               help="Zero-lag low-pass cutoff of the signals [Hz].")

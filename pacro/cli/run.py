@@ -10,6 +10,7 @@ import click
 
 from ..models import PRESETS
 from ._errors import EXIT_FAILED, _handle_errors
+from ._paths import LOG_PATH
 from ._run_options import RegistryChoice, RunCommand, names_of, run_extras, settings_params
 
 
@@ -74,7 +75,7 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                           "predicts fits in 75 % of the control period (deterministic)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time [s]."),
-        click.option("--start-from", "start_log", type=click.Path(dir_okay=False, path_type=Path),
+        click.option("--start-from", "start_log", type=LOG_PATH,
                      default=None, metavar="LOG",
                      help="Start from a real log's first sample (its joints and pendulum, in "
                           "pacro's conventions) instead of the configuration's posture."),

@@ -53,7 +53,9 @@ class Episode:
 
     Attributes:
         tip: Tip positions [m] (MuJoCo's).
-        tau: The policy's torques at each step [N m].
+        action: The policy's torques at each step [N m].
+        tau: The torques the loop sent to the actuators at each step: the action after the
+            rig's disturbance compensation [N m] (a run's ``tau``).
         target: Targets [m].
         tilt_deg: Pendulum tilts [deg].
         reward: Rewards.
@@ -63,6 +65,7 @@ class Episode:
     """
 
     tip: np.ndarray
+    action: np.ndarray
     tau: np.ndarray
     target: np.ndarray
     tilt_deg: np.ndarray
@@ -77,16 +80,18 @@ def run_episode(env: WamPendulumEnv, policy, seed: int | None = None) -> Episode
     obs, info = env.reset(seed=seed)
     if hasattr(policy, "reset"):
         policy.reset(obs)
-    tips, targets, tilts, rewards, taus = [], [], [], [], []
+    tips, targets, tilts, rewards, actions, taus = [], [], [], [], [], []
     terminated = truncated = False
     while not (terminated or truncated):
         tips.append(info["tip"])
         targets.append(info["target"])
         tilts.append(info["tilt_deg"])
         action = policy(obs, info["t"])
-        taus.append(np.array(action, dtype=float))
+        actions.append(np.array(action, dtype=float))
         obs, reward, terminated, truncated, info = env.step(action)
+        taus.append(info["tau"])
         rewards.append(reward)
     tip, target, tilt = np.array(tips), np.array(targets), np.array(tilts)
     pos, ang, _ = tracking_errors(tip, target, tilt, env.task.kind)
-    return Episode(tip, np.array(taus), target, tilt, np.array(rewards), terminated, pos, ang)
+    return Episode(tip, np.array(actions), np.array(taus), target, tilt, np.array(rewards),
+                   terminated, pos, ang)

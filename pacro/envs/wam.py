@@ -188,7 +188,7 @@ class WamPendulumEnv(gym.Env):
         error = error if np.all(np.isfinite(error)) else np.full(3, np.inf)
         reward = -(w.position * float(error @ error) + w.tilt * math.radians(tilt) ** 2
                    + w.torque * float(np.sum((u / self.limits) ** 2)))  # fmt: skip
-        info = self._info()
+        info = {**self._info(), "tau": loop.sent.copy()}
         if terminated:
             info["reason"] = "simulation unstable" if unstable else "pendulum fell"
         return obs, (reward if math.isfinite(reward) else -1e9), terminated, truncated, info

@@ -11,6 +11,7 @@ from __future__ import annotations
 from ._base import RobotLog
 from .corrections import Corrections, check_corrections
 from .dynamics import DynamicsComparison, compare
+from .examples import EXAMPLES, Example, example, log_path
 from .formats import FORMATS, LogFormat, read_log
 from .identify import Identification, identify, residual_rms
 from .measure import (
@@ -25,10 +26,12 @@ from .measure import (
 from .output import format_log_run, save_log_run
 
 __all__ = [
+    "EXAMPLES",
     "FORMATS",
     "LAB_PUBLISHED",
     "Corrections",
     "DynamicsComparison",
+    "Example",
     "Identification",
     "ImportSettings",
     "LogFormat",
@@ -39,8 +42,10 @@ __all__ = [
     "check_corrections",
     "compare",
     "estimate_start",
+    "example",
     "format_log_run",
     "identify",
+    "log_path",
     "measure_log",
     "read_log",
     "residual_rms",

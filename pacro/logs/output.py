@@ -71,6 +71,7 @@ def format_log_run(run: LogRun) -> str:
         ("torque saturation J1..J4", " / ".join(f"{100 * v:.2g} %" for v in
                                                 run.torque_saturation) + " of samples"),
         ("fell", "YES" if run.fell else "no"),
+        ("outcome", run.outcome),
     ]  # fmt: skip
     width = max(len(r[0]) for r in rows)
     return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)
