@@ -4,6 +4,8 @@
 # Each command resumes its folder: rerun after an interruption to continue; delete a folder to
 # redo it from scratch. Run from anywhere: bash benchmarks/experiments.sh [NAME ...] (default:
 # all, in ORDER), then the claims page is rebuilt from every folder.
+# bash benchmarks/experiments.sh --pages rebuilds the pages only (claims, figures, comparisons)
+# from the records as they are, running nothing.
 #
 # Protocol (the same for every sweep, fast and baseline alike): two runs at a time on this
 # 2-core machine, each pinned to its own core (two sweeps of one worker each, CORE=0 and the
@@ -48,7 +50,13 @@ ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc paths holdout_fast
        exp1_mpc_baseline_default exp1_pmpc_baseline_default exp1_mpc_baseline_replicas_f4
        exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
        exp1_pmpc_baseline_report)
-for name in "${@:-${ORDER[@]}}"; do
+if [ "${1:-}" = "--pages" ]; then
+  set --  # no sweep: the pages alone
+  NAMES=()
+else
+  NAMES=("${@:-${ORDER[@]}}")
+fi
+for name in "${NAMES[@]}"; do
   echo "== $name: taskset -c $CORE pacro sweep ${SWEEPS[$name]} --workers 1" >&2
   # shellcheck disable=SC2086
   taskset -c "$CORE" pacro sweep ${SWEEPS[$name]} --workers 1 --no-progress

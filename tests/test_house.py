@@ -433,3 +433,19 @@ def test_a_shipped_logs_page_has_no_machine_path_and_no_horizon(tmp_path):
     assert "achieved_trajectory_vid1.npz" in title and "/" not in title
     assert "H = None" not in page and "f = None" not in page
     assert "outcome" in result.output
+
+
+def test_pages_name_the_sweep_folder_relative_to_the_repository(tmp_path):
+    from pacro.experiments import ResultStore
+    from pacro.experiments.store import portable_command
+
+    repo = tmp_path / "repo"
+    (repo / ".git").mkdir(parents=True)
+    folder = repo / "benchmarks" / "results" / "x"
+    store = ResultStore(folder)
+    folder.mkdir(parents=True)
+    store.add_command(f"pacro sweep rig --out {folder}")
+    store.add_command("pacro sweep rig --out benchmarks/results/x")
+    assert store.commands() == ["pacro sweep rig --out benchmarks/results/x"]
+    outside = tmp_path / "elsewhere"
+    assert portable_command(f"pacro sweep rig --out {outside}", folder).endswith(str(outside))

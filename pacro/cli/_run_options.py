@@ -56,11 +56,16 @@ class LazyOption(click.Option):
 
     @help.setter
     def help(self, value) -> None:
-        pass  # set in __init__
+        pass  # given to __init__
 
-    def get_default(self, ctx: click.Context, call: bool = True):  # noqa: D102
+    @property
+    def default(self):  # noqa: D102
         d = self._lazy_default
         return d() if callable(d) else d
+
+    @default.setter
+    def default(self, value) -> None:
+        pass  # given to __init__
 
 
 def names_of(package: str, registry: str) -> Callable[[], tuple[str, ...]]:

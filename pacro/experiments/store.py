@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shlex
 from collections.abc import Iterable
 from pathlib import Path
 
@@ -28,6 +29,28 @@ FIRST_COLUMNS: tuple[str, ...] = (
     "preplan_time_s", "wall_time_s", "host_probe_ms", "key",
 )  # fmt: skip
 """The columns every sweep table starts with, in this order (the rest follow sorted)."""
+
+
+def _repository_root(folder: Path) -> Path | None:
+    """The nearest folder above ``folder`` that is a git work tree, if any."""
+    for parent in (folder, *folder.parents):
+        if (parent / ".git").exists():
+            return parent
+    return None
+
+
+def portable_command(command: str, folder: str | Path) -> str:
+    """``command`` with its absolute paths inside ``folder``'s repository made relative."""
+    root = _repository_root(Path(folder).resolve())
+    if root is None:
+        return command
+    words = []
+    for word in shlex.split(command):
+        path = Path(word)
+        if path.is_absolute() and path.resolve().is_relative_to(root):
+            word = str(path.resolve().relative_to(root)) or "."
+        words.append(word)
+    return shlex.join(words)
 
 
 class ResultStore:
@@ -120,9 +143,15 @@ class ResultStore:
         return [json.loads(line) for line in path.read_text().splitlines() if line.strip()]
 
     def commands(self) -> list[str]:
-        """The commands that wrote into this folder, oldest first."""
+        """The commands that wrote into this folder, oldest first, as a page shows them.
+
+        An absolute path inside the repository that holds the folder is written relative
+        to the repository's root, so a committed page names no machine's folders (a command
+        given once with an absolute and once with a relative path is listed once).
+        """
         path = self.root / COMMANDS
-        return path.read_text().splitlines() if path.is_file() else []
+        lines = path.read_text().splitlines() if path.is_file() else []
+        return list(dict.fromkeys(portable_command(c, self.root) for c in lines))
 
     def load(self) -> pd.DataFrame:
         """Every record as one table (rows sorted by their settings, so the table is stable).
