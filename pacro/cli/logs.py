@@ -8,7 +8,7 @@ from pathlib import Path
 import click
 
 from ._errors import _handle_errors
-from ._paths import LOG_PATH
+from ._paths import LOG_PATH, REFERENCE_PATH
 from ._run_options import RegistryChoice, names_of
 
 
@@ -52,7 +52,7 @@ def log_group() -> None:
               help="One of the lab's real logs pacro ships (hold: 40 s balancing; eight: 65 s "
                    "tracking the figure eight, with its reference) instead of LOG.")
 @_format_option
-@click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
+@click.option("--reference", type=REFERENCE_PATH, default=None,
               help="Reference of tip offsets from the nominal tip (a tracking log).")
 @click.option("--reference-format", type=RegistryChoice(names_of("tasks", "REFERENCE_FORMATS")),
               default=None,

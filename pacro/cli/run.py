@@ -10,7 +10,7 @@ import click
 
 from ..models import PRESETS
 from ._errors import EXIT_FAILED, _handle_errors
-from ._paths import LOG_PATH
+from ._paths import LOG_PATH, REFERENCE_PATH
 from ._run_options import RegistryChoice, RunCommand, names_of, run_extras, settings_params
 
 
@@ -358,8 +358,8 @@ def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
     is_flag=True,
     help="Positions are offsets from the initial tip (default: world positions).",
 )
-@click.option("--reference", type=click.Path(dir_okay=False, path_type=Path), default=None,
-              help="A reference file instead of FILE (see --format).")
+@click.option("--reference", type=REFERENCE_PATH, default=None,
+              help="A reference file instead of FILE (see --format; example:eight: the lab's).")
 @click.option("--format", "fmt", type=RegistryChoice(names_of("tasks", "REFERENCE_FORMATS")),
               default="rows",
               show_default=True, help="rows: t, x, y, z (CSV or NPY); lab-wam: the lab's "

@@ -8,13 +8,25 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:
+    import mujoco
+    import pinocchio as pin
 
 from .._numbers import is_finite
 from .._provenance import provenance
 from ..exceptions import ParameterError, UnreachableTargetError
-from ..models import ModelOptions, get_configuration, load_mujoco, load_pinocchio, preset_params
+from ..models import (
+    ModelOptions,
+    WamParams,
+    get_configuration,
+    load_mujoco,
+    load_pinocchio,
+    preset_params,
+)
 from ..models.options import marker_fractions
 from ..rig import Disturbances, PlantSettings, SensingSettings
 from ..runs.metrics import (
@@ -298,7 +310,8 @@ class PreparedRun:
     plan: Preplan | None
 
 
-def build_models(config: RunConfig | RunSettings, **model_overrides: object):
+def build_models(config: RunConfig | RunSettings, **model_overrides: object
+                 ) -> tuple[WamParams, WamParams, pin.Model, mujoco.MjModel]:  # fmt: skip
     """The planner's and the plant's parameters and models of a run, kept apart.
 
     The planner (and the estimator) get the preset with the model options; the plant gets
@@ -306,8 +319,8 @@ def build_models(config: RunConfig | RunSettings, **model_overrides: object):
     estimator runs.
 
     Returns:
-        ``(params, plant_params, pin_model, mj_model)``: Pinocchio from ``params``, MuJoCo
-        (robot only) from ``plant_params``.
+        The planner's parameters, the plant's, the planner's Pinocchio model (from the
+        first) and the plant's MuJoCo model (robot only, from the second).
     """
     conf = get_configuration(config.configuration)
     params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))

@@ -75,7 +75,7 @@ class Resolution:
 
     Attributes:
         strategy: The strategy's name.
-        controller: ``"pmpc"`` or ``"mpc"``.
+        controller: ``"pmpc"``, ``"mpc"`` or ``"lqr"`` (the LQR resolves as PMPC's plan).
         task_kind: ``"setpoint"`` or ``"path"``.
         mpc: The online controller, fully explicit.
         preplan: PMPC's offline plan settings (``None``: plain MPC has no plan).
@@ -329,7 +329,7 @@ def resolve(request: MpcSettings, controller: str, task_kind: str,
 
     Args:
         request: Horizon, factor, strategy and the settings the user fixed.
-        controller: ``"pmpc"`` or ``"mpc"``.
+        controller: ``"pmpc"``, ``"mpc"`` or ``"lqr"`` (the LQR resolves as PMPC's plan).
         task_kind: ``"setpoint"`` or ``"path"``.
         weights: Online cost weights (``None``: the strategy's).
         preplan: PMPC's plan settings (``None``: the report's for the task kind).

@@ -11,7 +11,7 @@ from .wam import WamPendulumEnv
 
 
 class MpcPolicy:
-    """pacro's controller (MPC or PMPC) acting through :class:`WamPendulumEnv`.
+    """pacro's controller (PMPC, MPC or the LQR) acting through :class:`WamPendulumEnv`.
 
     Built once for an environment (the plan, for PMPC, is made here); call :meth:`reset`
     with the first observation, then the policy with each observation and the time.

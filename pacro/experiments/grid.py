@@ -128,7 +128,7 @@ class RunSpec:
     Attributes:
         task: ``"setpoint"``, ``"circle"``, ``"spiral"`` or ``"figure-eight"``.
         configuration: Named initial configuration (Table I).
-        controller: ``"mpc"`` or ``"pmpc"``.
+        controller: ``"mpc"``, ``"pmpc"`` or ``"lqr"`` (:data:`pacro.control.CONTROLLERS`).
         strategy: ``"fast"`` or ``"baseline"``.
         preset: Model preset.
         horizon: MPC nodes H.

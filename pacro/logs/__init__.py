@@ -11,7 +11,7 @@ from __future__ import annotations
 from ._base import RobotLog
 from .corrections import Corrections, check_corrections
 from .dynamics import DynamicsComparison, compare
-from .examples import EXAMPLES, Example, example, log_path
+from .examples import EXAMPLES, Example, example, log_path, reference_path
 from .formats import FORMATS, LogFormat, read_log
 from .identify import Identification, identify, residual_rms
 from .measure import (
@@ -48,6 +48,7 @@ __all__ = [
     "log_path",
     "measure_log",
     "read_log",
+    "reference_path",
     "residual_rms",
     "save_log_run",
 ]

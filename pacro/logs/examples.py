@@ -4,7 +4,8 @@
 of it tracking the figure eight, looped (``tracking/``), with its reference. The files are the
 lab's, unchanged (``Flo-Wo/IP2-Pendulum-Acrobatics``, commit 79525aff, CC BY 4.0; see
 ``lab_wam_data/README.md`` beside this module). Anywhere a log is read on the command line,
-``example:hold`` and ``example:eight`` name them.
+``example:hold`` and ``example:eight`` name them (and ``example:eight`` its reference where a
+reference is read).
 """
 
 from __future__ import annotations
@@ -61,3 +62,17 @@ def log_path(text: str | Path) -> Path:
     if text.startswith(PREFIX):
         return example(text[len(PREFIX):]).log
     return Path(text)
+
+
+def reference_path(text: str | Path) -> Path:
+    """``text`` as a path, with ``example:NAME`` standing for a shipped log's reference.
+
+    Raises:
+        UnknownNameError: No such example, or one without a reference (a hold).
+    """
+    text = str(text)
+    if not text.startswith(PREFIX):
+        return Path(text)
+    name = text[len(PREFIX):]
+    with_reference = {k: v for k, v in EXAMPLES.items() if v.reference is not None}
+    return lookup(with_reference, "example reference", name).reference

@@ -12,9 +12,13 @@ step this object, so they see the same plant.
 from __future__ import annotations
 
 import logging
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
+
+if TYPE_CHECKING:
+    import pinocchio as pin
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
@@ -64,7 +68,7 @@ class ClosedLoop:
 
     def __init__(self, mj_model: mujoco.MjModel, steps: int, plant: PlantSettings | None = None,
                  sensing: SensingSettings | None = None,
-                 disturbances: Disturbances | None = None, pin_model=None,
+                 disturbances: Disturbances | None = None, pin_model: pin.Model | None = None,
                  fall_angle_deg: float = FALL_ANGLE_DEG) -> None:  # fmt: skip
         if not (isinstance(steps, int) and steps >= 1):
             raise ParameterError("steps", steps, "an integer >= 1")

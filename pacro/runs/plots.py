@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import io
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,7 @@ def plot_run(result: RunLike, out_dir: Path) -> list[Path]:
                        plan_angle_deg=None if plan is None else plan.angle_deg)  # fmt: skip
 
 
-def plot_record(rec: SimulationRecord, out_dir: Path, torque_limits, kind: str,
+def plot_record(rec: SimulationRecord, out_dir: Path, torque_limits: Sequence[float], kind: str,
                 plan_tip: np.ndarray | None = None, plan_angle_deg: np.ndarray | None = None,
                 tip_label: str = "tip") -> list[Path]:  # fmt: skip
     """The plots of :func:`plot_run` from a record (a simulated run's or a real log's).
