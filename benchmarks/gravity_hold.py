@@ -1,8 +1,8 @@
 """The model's gravity torques at the real arm's hold posture beside the torques it logged.
 
 Run: python benchmarks/gravity_hold.py [--log PATH]
-(default: ../shared/data/lab-real-wam/stabilization/achieved_trajectory_vid1.npz, the lab's
-40 s stabilisation log, public repository Flo-Wo/IP2-Pendulum-Acrobatics, CC BY 4.0).
+(default: the lab's 40 s stabilisation log, shipped with pacro as example:hold; public
+repository Flo-Wo/IP2-Pendulum-Acrobatics, CC BY 4.0).
 
 The arm holds still there with the pendulum upright. Assumptions, stated on the page:
 - the logged ``torques`` are the whole joint torques the motors were commanded; the WAM's own
@@ -28,10 +28,10 @@ import numpy as np
 import pinocchio as pin
 from _record import record
 
+from pacro.logs import EXAMPLES
 from pacro.models import PendulumParams, load_pinocchio, preset_params
 
-DEFAULT_LOG = (Path(__file__).resolve().parents[2] / "shared/data/lab-real-wam/stabilization"
-               / "achieved_trajectory_vid1.npz")  # fmt: skip
+DEFAULT_LOG = EXAMPLES["hold"].log
 RIG_ASSEMBLY_KG = 0.150 + 0.0423 + 0.0174 + 0.0239 + 0.0793
 REAL_POLE = PendulumParams(length=0.374, mass=0.0793)
 

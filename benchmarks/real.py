@@ -27,17 +27,16 @@ from pathlib import Path
 import numpy as np
 
 from pacro._io import write_atomic
-from pacro.logs import ImportSettings, measure_log, read_log
+from pacro.logs import EXAMPLES, ImportSettings, measure_log, read_log
 from pacro.logs.dynamics import compare
 from pacro.logs.identify import identify, residual_by_motion, residual_rms
 from pacro.models import LAB_PENDULUM
 
 ROOT = Path(__file__).resolve().parent.parent
-DATA = ROOT.parent / "shared" / "data" / "lab-real-wam"
 OUT = ROOT / "benchmarks" / "results" / "real"
-HOLD = DATA / "stabilization" / "achieved_trajectory_vid1.npz"
-TRACK = DATA / "tracking" / "achieved_trajectory_looped.npz"
-REF = DATA / "tracking" / "eight_trajectories.npz"
+HOLD = EXAMPLES["hold"].log  # the lab's logs, shipped with pacro (pacro.logs.examples)
+TRACK = EXAMPLES["eight"].log
+REF = EXAMPLES["eight"].reference
 CONTROLLERS = ("pmpc", "mpc", "lqr")
 NOISY = "lqr-1cm"  # the LQR again with the rig's expected marker error (rig.md: up to 1 cm)
 RUNS = (*CONTROLLERS, NOISY)
@@ -252,7 +251,8 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
     lines = [
         "<!-- produced by `python benchmarks/real.py` -->", "",
         "# The real WAM's logs beside pacro's simulation", "",
-        "The lab's logs (`shared/data/lab-real-wam`, CC BY 4.0, Wolf, Klink, Ploeger, TU "
+        "The lab's logs (shipped with pacro: `example:hold`, `example:eight`; CC BY 4.0, "
+        "Wolf, Klink, Ploeger, TU "
         "Darmstadt 2023) read by `pacro log import`, checked with `pacro validate-log`, "
         "identified with `pacro identify`, and the same tasks simulated under `--rig lab`.", "",
         "## Goals", "",

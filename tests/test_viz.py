@@ -157,3 +157,17 @@ def test_env_renders_rgb_arrays():
     image = env.render()
     assert image.shape == (128, 160, 3) and image.std() > 5
     env.close()
+
+
+@needs_gl
+def test_render_puts_the_new_video_on_the_run_page(tmp_path):
+    out = tmp_path / "r"
+    result = CliRunner().invoke(main, ["run-setpoint", "--duration", "0.1", "--out", str(out),
+                                       "--no-plots"])  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert "<video" not in (out / "index.html").read_text()
+    result = CliRunner().invoke(main, ["render", str(out), "--fps", "10", "--size", "160x128"])
+    assert result.exit_code == 0, result.output
+    assert "<video" in (out / "index.html").read_text() and "index.html" in result.output
+    gif = CliRunner().invoke(main, ["render", str(out), "--out", str(tmp_path / "v.gif")])
+    assert gif.exit_code == 0 and "index.html" not in gif.output  # not the page's video
