@@ -179,7 +179,7 @@ class WamPendulumEnv(gym.Env):
         self._step += 1
         loop = self.loop
         tilt = self.tilt_deg()
-        unstable = loop.fell and "unstable" in loop.reason or not np.all(np.isfinite(loop.x))
+        unstable = loop.unstable or not np.all(np.isfinite(loop.x))
         terminated = bool(unstable or loop.fell or tilt > self.fall_angle_deg)
         truncated = bool(not terminated and (loop.ended or self._step >= self.max_steps))
         obs = self._observation()
@@ -191,6 +191,7 @@ class WamPendulumEnv(gym.Env):
         info = {**self._info(), "tau": loop.sent.copy()}
         if terminated:
             info["reason"] = "simulation unstable" if unstable else "pendulum fell"
+            info["detail"] = loop.reason or f"tilt {tilt:.1f} deg at t = {loop.time:.3f} s"
         return obs, (reward if math.isfinite(reward) else -1e9), terminated, truncated, info
 
     def render(self):

@@ -53,7 +53,8 @@ class ClosedLoop:
     After :meth:`reset` and after each :meth:`step`, :attr:`k` is the step of the current
     state, :attr:`x` MuJoCo's state then, :attr:`tip` and :attr:`pivot` its sites [m],
     :attr:`seen` what the controller read then, and
-    :attr:`ended` tells whether the run is over (:attr:`fell`, :attr:`reason`;
+    :attr:`ended` tells whether the run is over (:attr:`fell`: a fall, an unstable simulation
+    or non-finite torques, :attr:`unstable` the simulation's part of it, :attr:`reason`;
     :attr:`recorded` whether the current state is still part of the record).
 
     Args:
@@ -111,7 +112,8 @@ class ClosedLoop:
         self.tip, self.pivot = np.zeros(3), np.zeros(3)  # as recorded: MuJoCo's sites then
         self.seen: np.ndarray | None = None
         self.k = 0
-        self.ended, self.fell, self.recorded, self.reason = False, False, True, ""
+        self.ended, self.fell, self.unstable, self.recorded = False, False, False, True
+        self.reason = ""
 
     @property
     def time(self) -> float:
@@ -126,7 +128,8 @@ class ClosedLoop:
         d.qvel[:] = 0.0
         mujoco.mj_forward(self.model, d)
         self.k = 0
-        self.ended, self.fell, self.recorded, self.reason = False, False, True, ""
+        self.ended, self.fell, self.unstable, self.recorded = False, False, False, True
+        self.reason = ""
         self.x[: self.nq], self.x[self.nq :] = d.qpos, d.qvel
         if self.sensor is not None:
             self.sensor.reset(self.x)
@@ -168,7 +171,8 @@ class ClosedLoop:
                     self.push_force += force
         mujoco.mj_step(self.model, d)
         if d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0:
-            return self._end(f"simulation unstable at t = {self.time:.3f} s", recorded=True)
+            return self._end(f"simulation unstable at t = {self.time:.3f} s", recorded=True,
+                             unstable=True)  # fmt: skip
         self.k += 1
         self.x[: self.nq], self.x[self.nq :] = d.qpos, d.qvel
         if self.k >= self.steps:
@@ -176,8 +180,9 @@ class ClosedLoop:
             return None
         return self._observe()
 
-    def _end(self, reason: str, recorded: bool) -> None:
-        self.ended, self.fell, self.reason, self.recorded = True, True, reason, recorded
+    def _end(self, reason: str, recorded: bool, unstable: bool = False) -> None:
+        self.ended, self.fell, self.unstable = True, True, unstable
+        self.reason, self.recorded = reason, recorded
         return None
 
     def _observe(self) -> np.ndarray | None:
@@ -185,7 +190,8 @@ class ClosedLoop:
         sites = self.data.site_xpos
         self.tip[:], self.pivot[:] = sites[self._tip], sites[self._pivot]
         if not np.all(np.isfinite(self.x)):
-            return self._end(f"simulation unstable at t = {self.time:.3f} s", recorded=False)
+            return self._end(f"simulation unstable at t = {self.time:.3f} s", recorded=False,
+                             unstable=True)  # fmt: skip
         angle = float(pendulum_angle_deg(self.pivot, self.tip)[0])
         if angle > self.fall_angle_deg:
             return self._end(f"pendulum fell ({angle:.1f} deg) at t = {self.time:.3f} s",
