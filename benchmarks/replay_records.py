@@ -18,6 +18,7 @@ from pathlib import Path
 
 from _record import record as write_results
 
+from pacro._provenance import provenance
 from pacro.control import run, settings_from
 
 ROOT = Path(__file__).parent / "results" / "experiments"
@@ -57,17 +58,22 @@ def main() -> int:
                     and bool(result.fell) == bool(record["fell"]))  # fmt: skip
             row.update(recorded_m=record["position_error_m"],
                        replayed_m=result.metrics.position_error_m,
+                       recorded_on=record.get("provenance.cpu", "unknown"),
                        replay="identical" if same else "differs")
             rows.append(row)
             print(row, flush=True)
     command = "python benchmarks/replay_records.py " + " ".join(sys.argv[1:])
-    lines = ["| record | status | recorded error [m] | replayed error [m] | replay |",
-             "|---|---|---|---|---|"]
+    lines = ["| record | status | recorded on | recorded error [m] | replayed error [m] | replay |",
+             "|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['record']} | {r['status']} | {r.get('recorded_m', '')} | "
-                     f"{r.get('replayed_m', '')} | {r['replay']} |")
+        lines.append(f"| {r['record']} | {r['status']} | {r.get('recorded_on', '')} | "
+                     f"{r.get('recorded_m', '')} | {r.get('replayed_m', '')} | {r['replay']} |")
     same = sum(r["replay"] == "identical" for r in rows)
-    table = f"{same} of {len(rows)} sampled records replay identically.\n\n" + "\n".join(lines)
+    host = provenance()
+    table = (f"{same} of {len(rows)} sampled records replay identically, replayed on "
+             f"{host['cpu']} at commit {str(host.get('git_commit'))[:8]}"
+             f"{' (uncommitted changes)' if host.get('git_dirty') else ''}.\n\n"
+             + "\n".join(lines))
     name = "replay_records" if args.root is None else f"replay_records_{root.resolve().name}"
     write_results(name, rows, table, command.strip())
     return 0
