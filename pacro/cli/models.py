@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from ..models import MOUNTS, PRESETS, TORQUE_LIMITS, generate, preset_params
+from ..models import FRICTIONS, MOUNTS, PRESETS, TORQUE_LIMITS, generate, preset_params
 from ..models import write_model_files as _write_model_files
 from ._errors import _handle_errors
 
@@ -24,7 +24,7 @@ def model_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--pendulum-radius", type=float, default=None, help="Pendulum radius [m]."),
         click.option("--torque-limits", type=click.Choice(sorted(TORQUE_LIMITS)), default=None,
                      help="Source of the J1..J4 torque limits (default: the preset's)."),
-        click.option("--friction", type=click.Choice(["none", "identified"]), default="none",
+        click.option("--friction", type=click.Choice(FRICTIONS), default="none",
                      show_default=True, help="Joint friction: none, or identified on the WAM."),
     ]  # fmt: skip
     for opt in reversed(opts):
