@@ -60,10 +60,10 @@ def sim_commands(params: Path) -> dict[tuple[str, str], str]:
     cmds = {}
     for ctl in CONTROLLERS:
         cmds["hold", ctl] = (f"pacro run-setpoint --distance 0 --duration 40 {common} "
-                             f"--controller {ctl} --start-from {rel(HOLD)}")
-        cmds["tracking", ctl] = (f"pacro run-trajectory --reference {rel(REF)} --format lab-wam "
-                                 f"--loops 4 {common} --controller {ctl} "
-                                 f"--start-from {rel(TRACK)}")
+                             f"--controller {ctl} --start-from example:hold")
+        cmds["tracking", ctl] = (f"pacro run-trajectory --reference example:eight --format "
+                                 f"lab-wam --loops 4 {common} --controller {ctl} "
+                                 f"--start-from example:eight")
     for task in ("hold", "tracking"):
         cmds[task, NOISY] = cmds[task, "lqr"] + " --marker-noise 0.01"
     return cmds
@@ -184,7 +184,7 @@ def main() -> None:
                        "tracking": residual_rms(track_log, fr)}
     held_out = {k: {"rms_nm": v["hold"][0], "per_joint_nm": list(v["hold"][1])}
                 for k, v in tests.items()}  # fmt: skip
-    write_atomic(params, ident.document(tests={rel(HOLD): held_out}))
+    write_atomic(params, ident.document(tests={"example:hold": held_out}))
     comparisons = {(task, fr): compare(log, friction=fr)
                    for task, log in (("hold", hold_log), ("tracking", track_log))
                    for fr in ("none", "identified", str(params))}  # fmt: skip
