@@ -17,6 +17,7 @@ from ..control import (
     STRATEGIES,
     CircleTask,
     FigureEightTask,
+    FileTask,
     MpcSettings,
     Push,
     RunConfig,
@@ -30,7 +31,7 @@ from ..rig import build_groups, run_settings
 
 PATH_SHAPES: tuple[str, ...] = ("circle", "spiral", "figure-eight")
 """Moving-path tasks of ``pacro sweep paths``."""
-TASK_KINDS: tuple[str, ...] = ("setpoint", *PATH_SHAPES)
+TASK_KINDS: tuple[str, ...] = ("setpoint", *PATH_SHAPES, "reference")
 PLANES: tuple[str, ...] = ("xz", "xy", "yz")
 
 REPORT_SETPOINTS: tuple[tuple[str, float, int], ...] = tuple(
@@ -159,6 +160,9 @@ class RunSpec:
         push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
         push_axis: Its world direction.
         push_time: When [s].
+        reference: Reference task: the lab's reference file of tip offsets (``lab-wam``
+            format; ``example:eight``: the shipped one), played ``loops`` times.
+        loops: Reference task: plays of the reference.
         settings: Any other setting of the run's setup by its option name
             (:func:`pacro.rig.run_settings`, e.g. ``(("marker_dropout", 0.1),)``): a setting
             added later needs no field here.
@@ -197,6 +201,8 @@ class RunSpec:
     push_impulse: float = 0.0  # [N s]
     push_axis: str = "x"
     push_time: float = 1.0  # [s]
+    reference: str | None = None
+    loops: int | None = None
     settings: tuple[tuple[str, object], ...] = ()
 
     def __post_init__(self) -> None:
@@ -235,6 +241,8 @@ class RunSpec:
         """Short human-readable name of the task, e.g. ``(x, 0.1, -1)`` or ``circle xz``."""
         if self.task == "setpoint":
             return f"({self.direction}, {self.distance:g}, {self.orientation:+d})"
+        if self.task == "reference":
+            return f"reference {self.reference}"
         return f"{self.task} {self.plane}"
 
     def grid_keys(self) -> dict:
@@ -249,6 +257,13 @@ class RunSpec:
                                                   self.orientation),
                                      "direction, distance and orientation all given")  # fmt: skip
             return SetpointTask(self.direction, self.distance, self.orientation)
+        if self.task == "reference":
+            if self.reference is None:
+                raise ParameterError("reference", None, "a lab-wam reference file")
+            from ..logs import reference_path
+
+            return FileTask(str(reference_path(self.reference)), True, format="lab-wam",
+                            loops=self.loops or 1)  # fmt: skip
         if None in (self.plane, self.radius, self.revolutions):
             raise ParameterError(self.task, (self.plane, self.radius, self.revolutions),
                                  "plane, radius and revolutions all given")  # fmt: skip
@@ -298,7 +313,8 @@ _LATER_FIELDS = {
     "joint_noise": 0.0, "noise_seed": 0, "pmpc_formulation": "pacro", "pendulum_rate_hz": None,
     "pendulum_latency_s": 0.0, "delay_steps": 0, "markers": None, "marker_noise": 0.0,
     "estimator": None, "estimator_friction": None, "compute_delay": 0,
-    "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0, "settings": (),
+    "push_impulse": 0.0, "push_axis": "x", "push_time": 1.0, "reference": None, "loops": None,
+    "settings": (),
 }  # fmt: skip
 
 
