@@ -29,3 +29,19 @@ def push_threshold(spec):
     return {**spec.grid_keys(), "key": spec.key, "label": spec.label,
             "status": "fell" if fell else "ok", "error": "", "fell": fell,
             "position_error_m": 1e-3, "angle_error_deg": 0.1}
+
+
+def weakened(spec):
+    """A deliberately weakened strategy: a 10 ms horizon (H 5 at f 1) instead of the spec's.
+
+    The record keeps the spec's key, so the judge pairs it with the strong run. (60 ms of
+    computation delay barely changes these runs: the forecast compensates it.)
+    """
+    from dataclasses import replace
+
+    from pacro.control import run
+    from pacro.experiments.record import ok_record
+
+    config = spec.run_config()
+    config = replace(config, mpc=replace(config.mpc, horizon=5, factor=1))
+    return ok_record(spec, run(spec.build_task(), config).summary())

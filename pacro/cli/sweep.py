@@ -138,9 +138,9 @@ _NOT_RESULTS = ("progress", "workers", "scheduler", "retry_failed", "save_runs",
 
 
 def _command_line() -> str:
-    """The command that reproduces this sweep's records: every option not at its default."""
+    """The command that reproduces this folder's records: every option not at its default."""
     ctx = click.get_current_context()
-    words = ["pacro", "sweep", ctx.command.name]
+    words = ["pacro", *ctx.command_path.split()[1:]]  # e.g. pacro sweep setpoints, pacro judge
     for param in ctx.command.params:
         value = ctx.params.get(param.name)
         if param.name in _NOT_RESULTS or value is None or value == param.default:

@@ -57,13 +57,23 @@ class JudgeSet:
     why: dict[str, str]
     digest: str
 
+    @classmethod
+    def of(cls, slices: dict[str, Sequence[RunSpec]], why: dict[str, str] | None = None
+           ) -> JudgeSet:  # fmt: skip
+        """A set of these slices (its digest computed from the runs' keys)."""
+        slices = {name: tuple(specs) for name, specs in slices.items()}
+        keys = json.dumps({n: [s.key for s in v] for n, v in slices.items()}, sort_keys=True)
+        return cls(slices, why or dict.fromkeys(slices, ""),
+                   hashlib.sha256(keys.encode()).hexdigest()[:16])  # fmt: skip
+
     def specs(self, slices: Sequence[str] | None = None, strategy: str = "fast"
               ) -> list[RunSpec]:  # fmt: skip
-        """The runs of ``slices`` (default: all), with ``strategy``."""
+        """The runs of ``slices`` (default: all), with ``strategy``, each once."""
         names = list(self.slices) if not slices else list(slices)
         for name in names:
             lookup(self.slices, "judge slice", name)
-        return [replace(s, strategy=strategy) for name in names for s in self.slices[name]]
+        runs = (replace(s, strategy=strategy) for name in names for s in self.slices[name])
+        return list({s.key: s for s in runs}.values())
 
 
 def load_judge_set(path: str | Path = SET_FILE) -> JudgeSet:
@@ -83,8 +93,7 @@ def load_judge_set(path: str | Path = SET_FILE) -> JudgeSet:
         why = {name: s["why"] for name, s in doc["slices"].items()}
     except (OSError, ValueError, KeyError, TypeError) as e:
         raise JudgeInputError(str(path), f"not a judge set ({e})") from e
-    keys = json.dumps({n: [s.key for s in v] for n, v in slices.items()}, sort_keys=True)
-    return JudgeSet(slices, why, hashlib.sha256(keys.encode()).hexdigest()[:16])
+    return JudgeSet.of(slices, why)
 
 
 @dataclass(frozen=True)
@@ -291,8 +300,8 @@ class JudgeVerdict:
 
 def _slice_verdict(name: str, runs: int, ref: pd.DataFrame, new: pd.DataFrame,
                    t: Thresholds) -> SliceVerdict:  # fmt: skip
-    both = ref.join(new, lsuffix="_ref", rsuffix="_new", how="inner")
-    fr, fn = _failed(ref).reindex(both.index), _failed(new).reindex(both.index)
+    both = ref.index.intersection(new.index)
+    fr, fn = _failed(ref).reindex(both), _failed(new).reindex(both)
     worse, better = int((fn & ~fr).sum()), int((fr & ~fn).sum())
     p = mcnemar_p(worse, better)
     ok = ~fr & ~fn
@@ -302,12 +311,12 @@ def _slice_verdict(name: str, runs: int, ref: pd.DataFrame, new: pd.DataFrame,
                           _torque_rate(ref).loc[ok[ok].index], t.bootstrap, t.seed)
     same_cols = ["status", "position_error_m", "angle_error_deg"]
     identical = int(sum(all(_same(ref.at[k, c], new.at[k, c]) for c in same_cols if c in ref)
-                        for k in both.index))  # fmt: skip
+                        for k in both))  # fmt: skip
 
     def ratio(col: str) -> float:
         if col not in ref or col not in new:
             return math.nan
-        r = new.loc[both.index, col].astype(float) / ref.loc[both.index, col].astype(float)
+        r = new.loc[both, col].astype(float) / ref.loc[both, col].astype(float)
         r = r[np.isfinite(r)]
         return float(r.median()) if len(r) else math.nan
 

@@ -177,6 +177,10 @@ class ResultStore:
                   ([default] * len(frame) if isinstance(default, tuple) else default)
                   for name, default in _LATER_FIELDS.items()}  # fmt: skip
         frame = frame.assign(**filled)
+        # RunSpec.settings (pairs of option name and value) as one JSON text per run: a
+        # table column holds one type ("" where a run sets nothing beyond its fields).
+        frame["settings"] = [json.dumps(list(map(list, v))) if len(v) else "" for v in
+                             frame["settings"]]  # fmt: skip
         first = [c for c in FIRST_COLUMNS if c in frame.columns]
         frame = frame[first + sorted(c for c in frame.columns if c not in first)]
         order = [c for c in ("task", "controller", "strategy", "preset", "configuration",
