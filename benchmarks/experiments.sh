@@ -41,6 +41,16 @@ declare -A SWEEPS=(
   [exp1_mpc_baseline_report]="setpoints --controller mpc --strategy baseline --preset report --out $R/exp1_mpc_baseline_report"
   [exp1_pmpc_baseline_report]="setpoints --controller pmpc --strategy baseline --preset report --out $R/exp1_pmpc_baseline_report"
   [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
+  # Issue 32: the comparison with the report's way by paired sampling. Per controller 160 of
+  # experiment 1's 324 cells (stratified over configuration x H x f, seed 0), the same cells
+  # for both strategies; the closest replication (report preset) on the same draw; the
+  # held-out grid, 144 of its 288 cells per controller (288 of 576 runs per strategy).
+  [exp1_fast_sample160]="setpoints --controller mpc,pmpc --sample 160 --out $R/exp1_fast_sample160"
+  [exp1_baseline_sample160]="setpoints --controller mpc,pmpc --strategy baseline --sample 160 --out $R/exp1_baseline_sample160"
+  [exp1_report_fast_sample160]="setpoints --controller mpc,pmpc --preset report --sample 160 --out $R/exp1_report_fast_sample160"
+  [exp1_report_baseline_sample160]="setpoints --controller mpc,pmpc --preset report --strategy baseline --sample 160 --out $R/exp1_report_baseline_sample160"
+  [holdout_fast_sample144]="setpoints --grid holdout --controller mpc,pmpc --sample 144 --out $R/holdout_fast_sample144"
+  [holdout_baseline_sample144]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --sample 144 --out $R/holdout_baseline_sample144"
   # The paths (circle, spiral, figure eight in three planes), MPC and PMPC, rotated.
   [paths]="paths --config rotated --out $R/paths"
 )

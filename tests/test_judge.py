@@ -137,3 +137,25 @@ def test_bad_input_is_a_one_line_error_before_any_run(small, tmp_path):
         judge(mixed, root / "ref", judge_set, load_thresholds())
     with pytest.raises(JudgeInputError, match="another set|holds the judge"):
         prepare_folder(root / "ref", load_judge_set(), "fast")
+
+
+def test_a_sample_is_stratified_seeded_and_the_same_for_every_strategy():
+    from collections import Counter
+
+    from pacro.experiments import setpoint_grid
+    from pacro.experiments.grid import sample_cells
+
+    both = setpoint_grid(controllers=("mpc", "pmpc"), strategies=("fast", "baseline"))
+    s = sample_cells(both, 160, seed=3)
+    assert Counter((x.controller, x.strategy) for x in s) == {
+        ("mpc", "fast"): 160, ("mpc", "baseline"): 160, ("pmpc", "fast"): 160,
+        ("pmpc", "baseline"): 160}  # fmt: skip
+    strata = Counter((x.configuration, x.horizon, x.factor) for x in s
+                     if x.controller == "mpc" and x.strategy == "fast")  # fmt: skip
+    assert len(strata) == 36 and set(strata.values()) == {4, 5}  # 160 over 36 strata
+    cells = lambda specs: {(x.controller, x.configuration, x.horizon, x.factor, x.label)  # noqa: E731
+                           for x in specs}  # fmt: skip
+    fast = sample_cells(setpoint_grid(controllers=("mpc", "pmpc")), 160, seed=3)
+    assert cells(fast) == cells(s)  # a separate sweep of one strategy draws the same cells
+    assert cells(sample_cells(both, 160, seed=4)) != cells(s)
+    assert sample_cells(both, 160, seed=3) == s

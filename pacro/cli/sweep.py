@@ -235,10 +235,16 @@ def sweep() -> None:
               help="report: its 18 setpoints; holdout: per configuration 18 seeded random "
                    "reachable ones no rule was tuned on (directions on the sphere, "
                    "0.03-0.18 m).")
+@click.option("--sample", type=click.IntRange(min=1), default=None, metavar="N",
+              help="Only N cells per controller, stratified over configuration x H x f and "
+                   "drawn with --sample-seed: the same cells for every strategy.")
+@click.option("--sample-seed", type=click.IntRange(min=0), default=0, show_default=True,
+              help="Seed of --sample.")
 @_common
 @_handle_errors
 def sweep_setpoints(tasks: tuple[str, ...], horizons: str | None, factors: str | None,
-                    grid: str, **o: Any) -> None:  # fmt: skip
+                    grid: str, sample: int | None, sample_seed: int,
+                    **o: Any) -> None:  # fmt: skip
     """Setpoint grid (report experiment 1: 4 configurations x 18 tasks x H x f)."""
     from ..experiments import REPORT_SETPOINTS, setpoint_grid
     from ..experiments.grid import HOLDOUT_FACTORS, HOLDOUT_HORIZONS, holdout_grid
@@ -254,6 +260,10 @@ def sweep_setpoints(tasks: tuple[str, ...], horizons: str | None, factors: str |
     specs = grid_of(horizons=_numbers(horizons or default_h, "--horizon", int, 1),
                     factors=_numbers(factors or default_f, "--factor", int, 1),
                     **_common_lists(o))
+    if sample is not None:
+        from ..experiments.grid import sample_cells
+
+        specs = sample_cells(specs, sample, sample_seed)
     _run(specs, o)
 
 

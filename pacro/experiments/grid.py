@@ -415,3 +415,42 @@ def _unique(specs: list[RunSpec]) -> list[RunSpec]:
     for spec in specs:
         unique.setdefault(spec.key, spec)
     return list(unique.values())
+
+
+def sample_cells(specs: Sequence[RunSpec], per_controller: int, seed: int = 0
+                 ) -> list[RunSpec]:  # fmt: skip
+    """A seeded sample of a grid's cells, stratified, the same cells for every strategy.
+
+    Per controller, ``per_controller`` cells spread as evenly as the strata allow over
+    configuration x H x f (the larger strata first when they do not divide evenly), drawn
+    at random within each stratum. A cell is a run without its strategy: every strategy of
+    ``specs`` keeps the runs of the drawn cells, so two strategies are compared on the same
+    cells (and two sweeps with the same seed draw the same ones).
+    """
+    import random
+
+    if not (isinstance(per_controller, int) and per_controller >= 1):
+        raise ParameterError("sample", per_controller, "an integer >= 1 (cells per controller)")
+    cells = {id(s): json.dumps({k: v for k, v in asdict(s).items() if k != "strategy"},
+                               sort_keys=True, default=str) for s in specs}  # fmt: skip
+    chosen: set[str] = set()
+    for controller in sorted({s.controller for s in specs}):
+        strata: dict[tuple, list[str]] = {}
+        for s in specs:
+            if s.controller == controller:
+                keys = strata.setdefault((s.configuration, s.horizon, s.factor), [])
+                if cells[id(s)] not in keys:
+                    keys.append(cells[id(s)])
+        rng = random.Random(f"{seed}-{controller}")
+        order = sorted(strata, key=lambda k: (-len(strata[k]), k))
+        total = sum(len(v) for v in strata.values())
+        n = min(per_controller, total)
+        share = {k: n // len(order) for k in order}
+        for k in order[: n % len(order)]:
+            share[k] += 1
+        spare = 0
+        for k in order:  # a stratum smaller than its share passes the rest on
+            take = min(share[k] + spare, len(strata[k]))
+            spare += share[k] - take
+            chosen.update(rng.sample(sorted(strata[k]), take))
+    return [s for s in specs if cells[id(s)] in chosen]
