@@ -17,13 +17,15 @@ import statistics
 import sys
 import time
 
+import numpy as np
 from _record import record as write_results
 
-from pacro.control import prepare, run
+from pacro.control import prepare
 from pacro.control.run import build_models, resolve_run
 from pacro.control.simulation import simulate
 from pacro.experiments import LocalExecutor, RunSpec, execute
 from pacro.experiments.rig import rig_fields
+from pacro.runs.metrics import estimator_metrics, torque_metrics, tracking_errors
 
 SPECS = {
     "PMPC headline, exact": RunSpec(controller="pmpc", direction="x", distance=0.1,
@@ -45,7 +47,7 @@ def parts(spec: RunSpec) -> dict[str, float]:
     t1 = time.perf_counter()
     resolve_run(task, config)
     t2 = time.perf_counter()
-    p = prepare(task, config)  # models again, resolve, factory, plan, controller
+    p = prepare(task, config)  # models again, resolve, factory, plan, controller (the run's)
     t3 = time.perf_counter()
     steps = p.target.t.size - 1
     rec = simulate(p.mj_model, p.controller, p.q0, p.target.p, steps, p.config.fall_angle_deg,
@@ -54,15 +56,17 @@ def parts(spec: RunSpec) -> dict[str, float]:
     solves = sum(p.controller.stats.times)
     plan = p.plan.solve_time if p.plan is not None else 0.0
     estimator = sum(rec.estimator_times)
+    # the figures run() computes after the loop
+    tracking_errors(rec.tip, rec.tip_target, rec.angle_deg, task.kind)
+    tracking_errors(rec.tip, rec.tip_target, rec.angle_deg, "path")
+    torque_metrics(rec.tau, np.asarray(p.params.torque_limits))
+    estimator_metrics(rec.q, rec.v, rec.estimate, rec.estimator_times, p.pin_model)
     t5 = time.perf_counter()
-    result = run(task, p.config)  # the whole run, metrics included, as a sweep makes it
-    whole = time.perf_counter() - t5
     return {"models": t1 - t0, "resolve": t2 - t1,
             "factory and controller": (t3 - t2) - plan - (t1 - t0) - (t2 - t1),
             "offline plan": plan, "online solves": solves, "estimator": estimator,
-            "rest of the loop": (t4 - t3) - solves - estimator,
-            "metrics and result": whole - (t4 - t2) - (t1 - t0),
-            "whole run": result.wall_time_s}  # fmt: skip
+            "rest of the loop": (t4 - t3) - solves - estimator, "metrics": t5 - t4,
+            "whole run": t5 - t2}  # fmt: skip
 
 
 def executor_overhead(spec: RunSpec) -> float:
