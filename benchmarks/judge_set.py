@@ -28,7 +28,7 @@ from pacro._io import write_atomic
 from pacro.experiments import RunSpec, setpoint_grid
 from pacro.experiments.grid import holdout_grid
 from pacro.experiments.judge import SET_FILE
-from pacro.experiments.rig import rig_fields
+from pacro.experiments.rig import rig_fields, rig_tasks
 from pacro.models import LAB_PENDULUM, REPORT_CONFIGURATIONS
 
 SEED = 32
@@ -81,13 +81,7 @@ def holdout(rng: random.Random) -> list[RunSpec]:
 
 def rig() -> list[RunSpec]:
     base = rig_fields("lab")
-    tasks = {
-        "hold": {"task": "setpoint", "direction": "x", "distance": 0.0, "orientation": -1},
-        "headline": {"task": "setpoint", "direction": "x", "distance": 0.1, "orientation": -1},
-        "circle": {"task": "circle", "plane": "xz", "radius": 0.1, "revolutions": 4},
-        "spiral": {"task": "spiral", "plane": "xy", "radius": 0.1, "revolutions": 2,
-                   "height": 0.12},
-    }  # fmt: skip
+    tasks = rig_tasks()
     pendulum = tuple((k, float(v)) for k, v in sorted(LAB_PENDULUM.items()))
     specs = []
     for seed in range(3):

@@ -37,7 +37,8 @@ def rig_fields(name: str = "lab") -> dict[str, object]:
     return out
 
 
-def _tasks() -> dict[str, dict]:
+def rig_tasks() -> dict[str, dict]:
+    """The rig sweep's four tasks (hold, headline, circle, spiral) as RunSpec fields."""
     return {
         "hold": {"task": "setpoint", "direction": "x", "distance": 0.0, "orientation": -1},
         "headline": {"task": "setpoint", "direction": "x", "distance": 0.1, "orientation": -1},
@@ -54,13 +55,13 @@ def rig_grid(seeds: int = 3, controllers: Sequence[str] = RIG_CONTROLLERS,
     specs: list[RunSpec] = []
     for seed in range(seeds):
         for latency in RIG_LATENCIES:
-            for task in _tasks().values():
+            for task in rig_tasks().values():
                 for c in controllers:
                     specs.append(RunSpec(controller=c, **task, **{
                         **base, "pendulum_latency_s": latency, "noise_seed": seed}))
         for delay in RIG_COMPUTE_DELAYS:
             for c in controllers:
-                specs.append(RunSpec(controller=c, **_tasks()["headline"], **{
+                specs.append(RunSpec(controller=c, **rig_tasks()["headline"], **{
                     **base, "compute_delay": delay, "noise_seed": seed}))
     for configuration in REPORT_CONFIGURATIONS:
         for d, dist, o in REPORT_SETPOINTS:
