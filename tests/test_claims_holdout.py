@@ -18,6 +18,8 @@ def _rows(tasks, outcome="balanced"):
 def test_experiment_1_excludes_held_out_setpoints_and_the_holdout_summary_counts_them():
     frame = pd.DataFrame(_rows(REPORT_SETPOINTS) + _rows(holdout_setpoints(), "missed"))
     assert len(_exp1(frame, "mpc", "fast", "default")) == 18
-    table, verdict = _holdout(frame)
+    # 18 held-out runs are no whole grid (288 per controller), but they are a sampled draw
+    assert _holdout(frame)[1] == "no held-out run below the folder"
+    table, verdict = _holdout(frame.assign(sample=18, sample_seed=2))
     assert int(table["runs"].sum()) == 18 and int(table["missed"].sum()) == 18
-    assert "0 failures and 18 missed of 18 runs" in verdict
+    assert "sampled, seed 2, fast mpc: 0 failures and 18 missed of 18 runs" in verdict

@@ -287,11 +287,14 @@ def test_claims_are_judged_on_complete_grids_only(tmp_path):
         _fake(partial, spec, "ok", 1e-3)
     claims = {c.title: c for c in check_claims(load_all(tmp_path))}
     factor = claims["Factor 4 does not degrade the results"]
-    assert "MPC fast, default preset (648 runs): holds" in factor.verdict
-    assert "MPC baseline, default preset: incomplete (10 of 648 runs), not judged" in factor.verdict
+    assert factor.verdict.startswith("MPC fast, default preset, whole grid (648 runs): holds")
+    assert "baseline" not in factor.verdict  # 10 of 648 runs: not a dataset
     poor = claims["The standard configuration is poor (near a singularity)"].verdict
-    assert "MPC fast, default preset (648 runs): holds" in poor  # nothing balanced: worst error
-    assert claims["beta < 1 is unstable, beta > 1 brings no gain"].verdict == "not measured"
+    # nothing balanced in standard: the worst error; all 162 fell: resolved
+    assert "MPC fast, default preset, whole grid (648 runs): holds" in poor
+    assert "P(failure) standard minus " in poor
+    beta = claims["beta < 1 is unstable, beta > 1 brings no gain"].verdict
+    assert beta == "no beta study below the folder"
     result = CliRunner().invoke(main, ["sweep", "claims", str(tmp_path)])
     assert result.exit_code == 0, result.output
     assert "## 1. Factor 4 does not degrade the results" in (tmp_path / "README.md").read_text()

@@ -1,15 +1,22 @@
-"""The report's claims, checked one by one against sweep records.
+"""The report's claims, checked one by one against sweep records, whole grids and samples.
 
 Every check is mechanical: a table computed with pandas from the records and a verdict from a
-stated criterion. Measures: ``falls`` (runs whose pendulum fell, 45 deg), ``crashes`` (setpoint
-runs that stayed up with a mean tilt above 10 deg over the window: the report's crash),
-``failures`` (the two together) and ``median error`` (median position error of the runs that
-balanced; medians, because a few near-falls dominate means).
+stated criterion, each comparison with its 95 % interval (:mod:`._claim_checks`). Measures:
+``falls`` (runs whose pendulum fell, 45 deg), ``crashes`` (setpoint runs that stayed up with a
+mean tilt above 10 deg over the window: the report's crash), ``failures`` (the two together)
+and ``median error`` (median position error of the runs that balanced; medians, because a few
+near-falls dominate means).
+
+A dataset is one controller, strategy and preset of experiment 1: a whole grid (judged only
+when complete) or a seeded stratified sample of it (``pacro sweep setpoints --sample N``,
+:func:`~pacro.experiments.grid.sample_cells`), named "sampled n of N, seed s". The two
+strategies' samples hold the same cells, so they are also compared run by run.
 """
 
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
@@ -18,8 +25,11 @@ import pandas as pd
 
 from .._io import write_atomic
 from ..exceptions import OutputError
+from . import _claim_checks as checks
+from .compare import compare_frames
 from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
+from .rates import interval_text, median_ratio, paired_difference, rate_text
 from .store import ResultStore
 
 REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [deg], solver [s]
@@ -29,13 +39,33 @@ REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [de
     ("spiral", "pmpc"): (6.77e-3, None, 6.87),
 }
 EXP1_RUNS = 648
-"""Runs of a complete experiment-1 grid; a dataset with fewer is shown but not judged."""
+"""Runs of a complete experiment-1 grid per controller; a whole grid with fewer is not judged
+(its sample is)."""
+HOLDOUT_RUNS = 288
+"""Runs of the held-out grid per controller."""
 DATASETS = (  # (controller, strategy, preset) of experiment 1 that the claims are checked on
     ("mpc", "baseline", "report"),  # the closest replication: the report's model and solving
     ("mpc", "baseline", "default"),
     ("mpc", "fast", "default"),
     ("mpc", "fast", "report"),
 )
+_SAMPLE = re.compile(r"--sample[ =](\d+)")
+_SEED = re.compile(r"--sample-seed[ =](\d+)")
+
+
+def sample_of(commands: list[str]) -> tuple[int, int]:
+    """``(cells per controller, seed)`` of a folder's sweep commands; ``(0, 0)`` for a whole grid.
+
+    Raises:
+        OutputError: The commands drew different samples into one folder.
+    """
+    found = set()
+    for command in commands:
+        n, seed = _SAMPLE.search(command), _SEED.search(command)
+        found.add((int(n.group(1)) if n else 0, int(seed.group(1)) if seed and n else 0))
+    if len(found) > 1:
+        raise OutputError(commands[0], f"one folder holds several samples: {sorted(found)}")
+    return found.pop() if found else (0, 0)
 
 
 @dataclass(frozen=True)
@@ -56,26 +86,33 @@ class Claim:
 
 
 def load_all(root: str | Path) -> pd.DataFrame:
-    """Every record of every sweep folder below ``root`` (a run in two folders counts once)."""
+    """Every record of every sweep folder below ``root``, with its folder and its sample.
+
+    ``sample`` and ``sample_seed`` say which draw a sampled folder's record belongs to (0 for
+    whole grids). A run in two folders counts once among the whole grids and once per draw.
+    """
     frames = []
     for folder in sorted(Path(root).iterdir()):
         if (folder / "records").is_dir() and any((folder / "records").glob("*.json")):
-            frames.append(ResultStore(folder).load().assign(folder=folder.name))
+            store = ResultStore(folder)
+            n, seed = sample_of(store.commands())
+            frames.append(store.load().assign(folder=folder.name, sample=n, sample_seed=seed))
     if not frames:
         raise OutputError(str(root), "no sweep folders with records below it")
-    return pd.concat(frames, ignore_index=True).drop_duplicates("key")
+    frame = pd.concat(frames, ignore_index=True)
+    return frame.drop_duplicates(["key", "sample", "sample_seed"]).copy()
 
 
-def _summary(frame: pd.DataFrame, by: list[str]) -> pd.DataFrame:
-    outcome = outcomes(frame)
-    marked = frame.assign(fell_=outcome == "fell", crashed_=outcome == "crashed",
-                          err=frame["position_error_m"].where(frame["status"] == "ok"))
-    t = marked.groupby(by, sort=True).agg(
-        runs=("key", "size"), falls=("fell_", "sum"), crashes=("crashed_", "sum"),
-        median_error_m=("err", "median")
-    ).reset_index().astype({"falls": int, "crashes": int})  # fmt: skip
-    t.insert(t.columns.get_loc("median_error_m"), "failures", t["falls"] + t["crashes"])
-    return t
+def _whole(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame[frame["sample"] == 0] if "sample" in frame else frame
+
+
+def _draws(frame: pd.DataFrame) -> list[tuple[int, int, pd.DataFrame]]:
+    """``(cells per controller, seed, records)`` of every sampled draw."""
+    if "sample" not in frame:
+        return []
+    part = frame[frame["sample"] > 0]
+    return [(int(n), int(s), d) for (n, s), d in part.groupby(["sample", "sample_seed"])]
 
 
 def _report_setpoints(frame: pd.DataFrame) -> pd.Series:
@@ -94,142 +131,93 @@ def _exp1(frame: pd.DataFrame, controller: str, strategy: str, preset: str) -> p
                  & (frame["pmpc_formulation"] == "pacro") & _report_setpoints(frame)]  # fmt: skip
 
 
+def _datasets(frame: pd.DataFrame, controller: str, strategy: str, preset: str
+              ) -> list[tuple[str, pd.DataFrame]]:  # fmt: skip
+    """The whole grid (when complete) and every sampled draw of one dataset, named."""
+    name = f"{controller.upper()} {strategy}, {preset} preset"
+    out = []
+    whole = _exp1(_whole(frame), controller, strategy, preset)
+    if len(whole) >= EXP1_RUNS:
+        out.append((f"{name}, whole grid ({len(whole)} runs)", whole))
+    for _, seed, draw in _draws(frame):
+        part = _exp1(draw, controller, strategy, preset)
+        if len(part):
+            out.append((f"{name}, sampled {len(part)} of {EXP1_RUNS}, seed {seed}", part))
+    return out
+
+
 def _per_dataset(frame: pd.DataFrame, check: Callable[[pd.DataFrame], tuple[pd.DataFrame, str]]
                  ) -> tuple[pd.DataFrame, str]:  # fmt: skip
     tables, verdicts = [], []
     for controller, strategy, preset in DATASETS:
-        part = _exp1(frame, controller, strategy, preset)
-        name = f"{controller.upper()} {strategy}, {preset} preset"
-        if part.empty:
-            verdicts.append(f"{name}: not measured")
-            continue
-        if len(part) < EXP1_RUNS:
-            verdicts.append(f"{name}: incomplete ({len(part)} of {EXP1_RUNS} runs), not judged")
-            continue
-        try:
-            table, verdict = check(part)
-        except (KeyError, IndexError, ZeroDivisionError):  # a level the check needs is absent
-            verdicts.append(f"{name} ({len(part)} runs): not enough of the grid measured yet")
-            continue
-        tables.append(table.assign(dataset=name))
-        verdicts.append(f"{name} ({len(part)} runs): {verdict}")
+        for name, part in _datasets(frame, controller, strategy, preset):
+            try:
+                table, verdict = check(part)
+            except (KeyError, IndexError, ZeroDivisionError):  # a level the check needs is absent
+                verdicts.append(f"{name}: a level the criterion needs has no runs")
+                continue
+            tables.append(table.assign(dataset=name))
+            verdicts.append(f"{name}: {verdict}")
     table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
     if not table.empty:
         table = table[["dataset", *[c for c in table.columns if c != "dataset"]]]
-    return table, "; ".join(verdicts)
+    return table, "; ".join(verdicts) or "no dataset of experiment 1 below the folder"
 
 
-def _factor(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _summary(part, ["factor"])
-    f1, f4 = t.set_index("factor").loc[1], t.set_index("factor").loc[4]
-    ok = f4["failures"] <= f1["failures"] and f4["median_error_m"] <= f1["median_error_m"]
-    return t, ("holds" if ok else "does not hold") + (
-        f" (f = 4: {int(f4['failures'])} failures, median {f4['median_error_m']:.2e} m; f = 1: "
-        f"{int(f1['failures'])} failures, {f1['median_error_m']:.2e} m)")
-
-
-def _ranking(part: pd.DataFrame, factors: tuple[int, ...]) -> pd.DataFrame:
-    t = _summary(part[part["factor"].isin(factors)], ["configuration"])
-    return t.sort_values(["failures", "median_error_m"]).reset_index(drop=True)
-
-
-def _standard_poor(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _summary(part, ["configuration"]).set_index("configuration")
-    worst_err = t["median_error_m"].fillna(math.inf).idxmax()  # none balanced: the worst
-    most_falls = t["failures"].idxmax()
-    hits = [worst_err == "standard", most_falls == "standard"]
-    verdict = "holds" if all(hits) else "partly" if any(hits) else "does not hold"
-    return t.reset_index(), (f"{verdict} (largest median error: {worst_err}; most failures: "
-                             f"{most_falls})")  # fmt: skip
-
-
-def _rotated_humanlike(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _ranking(part, (2, 4))
-    top = list(t["configuration"][:2])
-    similar = t.set_index("configuration").loc[["rotated", "human-like"], "median_error_m"]
-    ratio = float(similar.max() / similar.min())
-    best = set(top) == {"rotated", "human-like"}
-    verdict = "holds" if best and ratio < 2 else "partly" if set(top) & {"rotated",
-                                                                         "human-like"} else \
-        "does not hold"  # fmt: skip
-    return t, f"{verdict} (best two at f = 2, 4: {', '.join(top)}; median error ratio {ratio:.2f})"
-
-
-def _angled_f1(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _ranking(part, (1,))
-    best = t["configuration"].iloc[0]
-    return t, f"{'holds' if best == 'standard-angled' else 'does not hold'} (best at f = 1: {best})"
-
-
-def _horizon(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _summary(part, ["horizon"])
-    s = t.set_index("horizon")
-    mono = list(s["failures"]) == sorted(s["failures"], reverse=True)
-    err = list(s["median_error_m"]) == sorted(s["median_error_m"], reverse=True)
-    rot = _summary(part[part["configuration"] == "rotated"], ["horizon"]).set_index("horizon")
-    r10, r20 = rot.loc[10], rot.loc[20]
-    rot_text = (f"rotated H = 10: {int(r10['failures'])} failures, {r10['median_error_m']:.2e} "
-                f"m vs H = 20: {int(r20['failures'])} failures, "
-                f"{r20['median_error_m']:.2e} m")
-    verdict = "holds" if mono and err else "partly" if mono or err else "does not hold"
-    return t, (f"{verdict} (failures fall with H: {mono}; error falls with H: {err}; "
-               f"{rot_text})")
-
-
-def _directions(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    t = _summary(part, ["configuration", "direction"])
-    piv = t.pivot(index="configuration", columns="direction", values="median_error_m")
-    filled = piv.fillna(math.inf)  # a direction where nothing balanced is the worst
-    spread = (filled.max(axis=1) / filled.min(axis=1)).rename("max/min median error")
-    best = filled.idxmin(axis=1).rename("best direction")
-    out = pd.concat([piv, best, spread], axis=1).reset_index()
-    verdict = "holds" if (spread >= 2).all() else "partly" if (spread >= 2).any() else \
-        "does not hold"  # fmt: skip
-    return out, f"{verdict} (criterion: best/worst direction differ by >= 2x in every config)"
-
-
-def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str, strategy: str, preset: str
-          ) -> tuple[dict, str]:  # fmt: skip
+def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str, name: str) -> tuple[dict, str]:
+    """PMPC against MPC on the same cells (a whole grid), paired run by run."""
     keys = ["configuration", "direction", "distance", "orientation", "horizon", "factor"]
     both = mpc.merge(pmpc, on=keys, suffixes=("_mpc", "_pmpc"))
-    om = outcomes(both.rename(columns=lambda c: c.removesuffix("_mpc")))
-    op = outcomes(both.rename(columns=lambda c: c.removesuffix("_pmpc")))
-    fm, fp = int(om.isin(("fell", "crashed")).sum()), int(op.isin(("fell", "crashed")).sum())
+    fm = checks.failed(both.rename(columns=lambda c: c.removesuffix("_mpc")))
+    fp = checks.failed(both.rename(columns=lambda c: c.removesuffix("_pmpc")))
+    n = len(both)
+    d = paired_difference(int((fp & fm).sum()), int((fp & ~fm).sum()), int((~fp & fm).sum()), n)
     ok = both[(both["status_mpc"] == "ok") & (both["status_pmpc"] == "ok")]
+    r = median_ratio(ok["position_error_m_pmpc"].to_numpy(), ok["position_error_m_mpc"].to_numpy())
     better = float((ok["position_error_m_pmpc"] < ok["position_error_m_mpc"]).mean()) \
         if len(ok) else math.nan  # fmt: skip
-    row = {"strategy": strategy, "preset": preset, "scope": scope, "paired runs": len(both),
-           "failures MPC": fm, "failures PMPC": fp, "both balanced": len(ok),
+    row = {"dataset": name, "scope": scope, "paired runs": n,
+           "P(failure) MPC": rate_text(int(fm.sum()), n),
+           "P(failure) PMPC": rate_text(int(fp.sum()), n),
+           "P(failure) PMPC - MPC": interval_text(d), "both balanced": len(ok),
            "PMPC more accurate": f"{better:.0%}",
            "median error MPC": ok["position_error_m_mpc"].median(),
-           "median error PMPC": ok["position_error_m_pmpc"].median()}  # fmt: skip
-    holds = better > 0.5 and fp <= fm
-    verdict = "holds" if holds else "partly" if better > 0.5 else "does not hold"
-    return row, (f"{strategy}, {preset} preset, {scope}: {verdict} (PMPC more accurate in "
-                 f"{better:.0%} of the runs both balance; failures {fp} vs {fm})")
+           "median error PMPC": ok["position_error_m_pmpc"].median(),
+           "median error PMPC / MPC": interval_text(r, ".3g")}  # fmt: skip
+    v = checks.Verdict()
+    v.below("error", r, 1, f"PMPC more accurate in {better:.0%} of the {len(ok)} pairs both "
+            f"balance, paired median error PMPC / MPC {interval_text(r, '.3g')}")  # fmt: skip
+    v.below("failures", d, 0, f"P(failure) PMPC minus MPC {interval_text(d)}")
+    return row, f"{name}, {scope}: {v.text()}"
 
 
 def _pmpc_vs_mpc(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     rows, verdicts = [], []
     for strategy, preset in (("baseline", "report"), ("baseline", "default"),
-                             ("fast", "default")):  # fmt: skip
-        mpc = _exp1(frame, "mpc", strategy, preset)
-        pmpc = _exp1(frame, "pmpc", strategy, preset)
-        if len(mpc) < EXP1_RUNS or len(pmpc) < EXP1_RUNS:
-            if len(mpc) or len(pmpc):
-                verdicts.append(f"{strategy}, {preset} preset: incomplete ({len(mpc)} MPC and "
-                                f"{len(pmpc)} PMPC of {EXP1_RUNS} runs each), not judged")
-            continue
-        for scope, sel in (("whole grid", slice(None)),
-                           ("rotated, f = 4 (the report's scope)", None)):  # fmt: skip
-            m, p = mpc, pmpc
-            if sel is None:
-                m = mpc[(mpc["configuration"] == "rotated") & (mpc["factor"] == 4)]
-                p = pmpc[(pmpc["configuration"] == "rotated") & (pmpc["factor"] == 4)]
-            row, verdict = _pair(m, p, scope, strategy, preset)
-            rows.append(row)
-            verdicts.append(verdict)
-    return pd.DataFrame(rows), "; ".join(verdicts) or "not measured"
+                             ("fast", "default"), ("fast", "report")):  # fmt: skip
+        name = f"{strategy}, {preset} preset"
+        mpc = _exp1(_whole(frame), "mpc", strategy, preset)
+        pmpc = _exp1(_whole(frame), "pmpc", strategy, preset)
+        if len(mpc) >= EXP1_RUNS and len(pmpc) >= EXP1_RUNS:
+            for scope, rotated_f4 in (("whole grid, paired", False),
+                                      ("rotated, f = 4 (the report's scope), paired", True)):
+                m, p = mpc, pmpc
+                if rotated_f4:
+                    m = mpc[(mpc["configuration"] == "rotated") & (mpc["factor"] == 4)]
+                    p = pmpc[(pmpc["configuration"] == "rotated") & (pmpc["factor"] == 4)]
+                row, verdict = _pair(m, p, scope, name)
+                rows.append(row)
+                verdicts.append(verdict)
+        for _, seed, draw in _draws(frame):
+            m = _exp1(draw, "mpc", strategy, preset)
+            p = _exp1(draw, "pmpc", strategy, preset)
+            if len(m) and len(p):
+                scope = (f"sampled {len(m)} MPC and {len(p)} PMPC of {EXP1_RUNS} each, seed "
+                         f"{seed}, unpaired (each controller's cells are drawn apart)")
+                row, verdict = checks.pmpc_vs_mpc_unpaired(m, p, scope)
+                rows.append({"dataset": name, **row})
+                verdicts.append(f"{name}, {scope}: {verdict}")
+    return pd.DataFrame(rows), "; ".join(verdicts) or "no dataset with both controllers"
 
 
 BINDING_SHARE = 0.01
@@ -244,12 +232,12 @@ def _beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                  & (frame["factor"] == 4) & (frame["preset"] == "default")
                  & (frame["joint_noise"] == 0.0) & _report_setpoints(frame)]  # fmt: skip
     if part["beta"].nunique() < 2:
-        return pd.DataFrame(), "not measured"
+        return pd.DataFrame(), "no beta study below the folder"
     verdicts, tables = [], []
     if "angle_barrier_active" not in part:
         part = part.assign(angle_barrier_active=math.nan)
     for (strategy, form), sub in part.groupby(["strategy", "pmpc_formulation"]):
-        t = _summary(sub, ["beta"]).assign(strategy=strategy, formulation=form)
+        t = checks.summary(sub, ["beta"]).assign(strategy=strategy, formulation=form)
         share = sub.groupby("beta")["angle_barrier_active"].mean()
         t["barrier active"] = t["beta"].map(share)
         tables.append(t)
@@ -277,11 +265,11 @@ def _beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
 def _tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     rows = []
     for (task, controller), (pos, ang, solver) in REPORT_TABLES.items():
-        sel = frame[(frame["task"] == task) & (frame["controller"] == controller)
-                    & (frame["configuration"] == "rotated") & (frame["horizon"] == 20)
-                    & (frame["factor"] == 4) & (frame["beta"] == 1.0)
-                    & (frame["joint_noise"] == 0.0)
-                    & (frame["pmpc_formulation"] == "pacro")]  # fmt: skip
+        sel = _whole(frame)
+        sel = sel[(sel["task"] == task) & (sel["controller"] == controller)
+                  & (sel["configuration"] == "rotated") & (sel["horizon"] == 20)
+                  & (sel["factor"] == 4) & (sel["beta"] == 1.0) & (sel["joint_noise"] == 0.0)
+                  & (sel["pmpc_formulation"] == "pacro")]  # fmt: skip
         if task == "setpoint":
             sel = sel[(sel["direction"] == "x") & (sel["distance"] == 0.1)
                       & (sel["orientation"] == -1)]  # fmt: skip
@@ -297,70 +285,141 @@ def _tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                          "report solver time [s]": solver})  # fmt: skip
     t = pd.DataFrame(rows)
     if t.empty:
-        return t, "not measured"
+        return t, "no headline run below the folder"
     ok = t[t["status"] == "ok"]
     within = int((ok["position error [m]"] <= ok["report position error [m]"]).sum())
     return t, (f"{within} of {len(t)} rows balance with a position error at or below the "
                f"report's")
 
 
-def _holdout(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    """The held-out grid per strategy, controller and configuration (exact state)."""
-    part = frame[(frame["task"] == "setpoint") & ~_report_setpoints(frame)
+def _holdout_part(frame: pd.DataFrame) -> pd.DataFrame:
+    return frame[(frame["task"] == "setpoint") & ~_report_setpoints(frame)
                  & (frame["joint_noise"] == 0.0) & (frame["beta"] == 1.0)
                  & (frame["pmpc_formulation"] == "pacro")]  # fmt: skip
-    if part.empty:
-        return pd.DataFrame(), "not measured"
-    outcome = outcomes(part)
-    t = _summary(part, ["strategy", "controller", "configuration"])
-    missed = part.assign(m=outcome == "missed").groupby(
-        ["strategy", "controller", "configuration"], sort=True)["m"].sum().to_numpy()
-    t.insert(t.columns.get_loc("failures") + 1, "missed", missed.astype(int))
-    totals = t.groupby(["strategy", "controller"])[["runs", "failures", "missed"]].sum()
-    verdict = "; ".join(f"{s} {c}: {int(r.failures)} failures and {int(r.missed)} missed of "
-                        f"{int(r.runs)} runs" for (s, c), r in totals.iterrows())  # fmt: skip
-    return t, verdict
+
+
+def _holdout(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    """The held-out grid per dataset, strategy, controller and configuration (exact state)."""
+    parts = [("whole grid", _holdout_part(_whole(frame)))]
+    parts += [(f"sampled, seed {seed}", _holdout_part(d)) for _, seed, d in _draws(frame)]
+    tables, verdicts = [], []
+    for name, part in parts:
+        if part.empty:
+            continue
+        by = ["strategy", "controller", "configuration"]
+        if name == "whole grid":  # a whole grid counts only where complete
+            size = part.groupby(["strategy", "controller"])["key"].transform("size")
+            part = part[size >= HOLDOUT_RUNS]
+            if part.empty:
+                continue
+        t = checks.summary(part, by)
+        missed = part.assign(m=outcomes(part) == "missed").groupby(by, sort=True)["m"].sum()
+        t.insert(t.columns.get_loc("failures") + 1, "missed", missed.to_numpy().astype(int))
+        tables.append(t.assign(dataset=name))
+        totals = t.groupby(["strategy", "controller"])[["runs", "failures", "missed"]].sum()
+        for (s, c), r in totals.iterrows():
+            verdicts.append(f"{name}, {s} {c}: {int(r.failures)} failures and {int(r.missed)} "
+                            f"missed of {int(r.runs)} runs (of {HOLDOUT_RUNS}), P(failure) "
+                            f"{rate_text(int(r.failures), int(r.runs))}")  # fmt: skip
+    if not tables:
+        return pd.DataFrame(), "no held-out run below the folder"
+    table = pd.concat(tables, ignore_index=True)
+    return table[["dataset", *[c for c in table.columns if c != "dataset"]]], "; ".join(verdicts)
+
+
+def _strategies(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    """The fast strategy against the baseline on every sampled draw they share, paired."""
+    rows, verdicts = [], []
+    for n, seed, draw in _draws(frame):
+        exact = draw[(draw["joint_noise"] == 0.0) & (draw["beta"] == 1.0)
+                     & (draw["pmpc_formulation"] == "pacro") & (draw["task"] == "setpoint")]
+        grids = (("experiment 1", _report_setpoints(exact), EXP1_RUNS),
+                 ("held-out grid", ~_report_setpoints(exact), HOLDOUT_RUNS))
+        for grid, sel, total in grids:
+            for preset, part in exact[sel].groupby("preset"):
+                fast, base = part[part["strategy"] == "fast"], part[part["strategy"] == "baseline"]
+                if fast.empty or base.empty:
+                    continue
+                c = compare_frames(fast, base, "fast", "baseline")
+                name = (f"{grid}, {preset} preset, sampled {n} of {total} per controller, "
+                        f"seed {seed}")
+                for r in c.summary.itertuples():
+                    rows.append({"dataset": name, "controller": r.controller,
+                                 "paired runs": r.runs,
+                                 "P(fall) fast": rate_text(r.falls_a, r.runs),
+                                 "P(fall) baseline": rate_text(r.falls_b, r.runs),
+                                 "P(fall) fast - baseline": interval_text(r.falls_difference),
+                                 "P(crash) fast": rate_text(r.crashes_a, r.runs),
+                                 "P(crash) baseline": rate_text(r.crashes_b, r.runs),
+                                 "P(crash) fast - baseline": interval_text(r.crashes_difference),
+                                 "both balanced": r.balanced_both,
+                                 "median error fast / baseline": interval_text(r.error_ratio,
+                                                                               ".3g")})
+                    verdicts.append(
+                        f"{name}, {r.controller} ({r.runs} paired runs): P(fall) fast minus "
+                        f"baseline {interval_text(r.falls_difference)} ({r.falls_a} vs "
+                        f"{r.falls_b} falls), crashes {r.crashes_a} vs {r.crashes_b}, median "
+                        f"error fast / baseline {interval_text(r.error_ratio, '.3g')}")
+                verdicts[-1] += f"; solver time baseline / fast {c.solver_ratio:.1f}x"
+    if not rows:
+        return pd.DataFrame(), "no sampled draw with both strategies"
+    return pd.DataFrame(rows), "; ".join(verdicts)
 
 
 def check_claims(frame: pd.DataFrame) -> list[Claim]:
-    """Check every claim of the report on the records."""
-    crit_f = ("f = 4 has no more failures (falls + crashes, counted over the dataset's 216 "
-              "runs per factor) and no larger median error of the balanced runs than f = 1")
+    """Check every claim of the report on the records (whole grids and sampled draws)."""
+    per = " (a whole grid has {} per {}; a sample about a quarter as many)"
     claims = [
-        ("Factor 4 does not degrade the results", crit_f, lambda: _per_dataset(frame, _factor)),
+        ("Factor 4 does not degrade the results",
+         "f = 4 has no more failures (falls + crashes) than f = 1: the interval of the "
+         "difference of their rates; and no larger median error of the balanced runs: the "
+         "bootstrap interval of the ratio f = 4 / f = 1" + per.format(216, "factor"),
+         lambda: _per_dataset(frame, checks.factor)),
         ("The standard configuration is poor (near a singularity)",
-         "over the dataset's 162 runs per configuration, standard has the largest median error "
-         "of the balanced runs and the most failures (falls + crashes)",
-         lambda: _per_dataset(frame, _standard_poor)),
+         "standard has a larger median error of the balanced runs than the next worst "
+         "configuration (ratio above 1) and more failures than the next most failing one "
+         "(difference above 0)" + per.format(162, "configuration"),
+         lambda: _per_dataset(frame, checks.standard_poor)),
         ("Rotated and human-like are best at larger factors, and similar",
-         "ranked by failures, then median error, over the 108 runs per configuration at f = 2 "
-         "and 4: they rank first and second, their median errors within 2x",
-         lambda: _per_dataset(frame, _rotated_humanlike)),
+         "ranked by failures, then median error, at f = 2 and 4: they rank first and second "
+         "(the third's median error above the worse of the two), their median errors within "
+         "2x" + per.format(108, "configuration"),
+         lambda: _per_dataset(frame, checks.rotated_humanlike)),
         ("Standard-angled is best at f = 1",
-         "ranked by failures, then median error, over the 54 runs per configuration at f = 1: "
-         "it ranks first", lambda: _per_dataset(frame, _angled_f1)),
+         "ranked by failures, then median error, at f = 1: it ranks first (the second's median "
+         "error above its own)" + per.format(54, "configuration"),
+         lambda: _per_dataset(frame, checks.angled_f1)),
         ("Longer horizons help (and 10-rotated is a little better than 20-rotated)",
-         "over the 216 runs per horizon, failures and the median error decrease from H = 5 to "
-         "10 to 20", lambda: _per_dataset(frame, _horizon)),
+         "failures and the median error decrease from H = 5 to 10 and from 10 to 20 (each "
+         "step: difference of failure rates at most 0, error ratio below 1)"
+         + per.format(216, "horizon"), lambda: _per_dataset(frame, checks.horizon)),
         ("Each configuration has favourable directions",
-         "per configuration, the median errors of the balanced runs of the best and the worst "
-         "direction (54 runs each) differ by >= 2x", lambda: _per_dataset(frame, _directions)),
+         "per configuration, the median errors of the balanced runs of the worst and the best "
+         "direction differ by >= 2x" + per.format(54, "direction"),
+         lambda: _per_dataset(frame, checks.directions)),
         ("PMPC beats MPC",
-         "runs paired by configuration, task, H and f: PMPC has the smaller error in more than "
-         "half of the pairs where both balance, and no more failures (falls + crashes); judged "
-         "on the whole grid (648 pairs) and on the report's scope, rotated at f = 4 (54 pairs)",
+         "PMPC has the smaller median error (ratio PMPC / MPC below 1) and no more failures "
+         "(falls + crashes). On a whole grid the runs are paired by configuration, task, H and "
+         "f (648 pairs; and the report's scope, rotated at f = 4, 54 pairs); on a sample the "
+         "two controllers' cells are drawn apart and compared unpaired",
          lambda: _pmpc_vs_mpc(frame)),
         ("beta < 1 is unstable, beta > 1 brings no gain",
-         "PMPC, rotated, H = 20, f = 4, the 18 tasks per beta, each formulation: where the "
-         f"angle barrier binds (active at >= {BINDING_SHARE:.0%} of the online nodes at beta "
-         "< 1), every beta < 1 has more failures than beta = 1, and no beta > 1 has a median "
-         "error 10 % lower or fewer failures", lambda: _beta(frame)),
-        ("Tables III and IV", "pacro's headline rows beside the report's numbers (one run each)",
-         lambda: _tables_iii_iv(frame)),
+         "PMPC, rotated, H = 20, f = 4, the 18 tasks per beta, each strategy and formulation: "
+         f"where the angle barrier binds (active at >= {BINDING_SHARE:.0%} of the online "
+         "nodes at beta < 1), every beta < 1 has more failures than beta = 1, and no beta > 1 "
+         "has a median error 10 % lower or fewer failures", lambda: _beta(_whole(frame))),
+        ("Tables III and IV", "pacro's headline rows beside the report's numbers (one run "
+         "each), per strategy and preset; the closest replication is baseline at the report "
+         "preset", lambda: _tables_iii_iv(frame)),
         ("Held-out grid (pacro's check, not a claim of the report)",
          "per configuration 18 seeded reachable setpoints no rule was tuned on, H 10/20, f 2/4: "
          "failures (falls + crashes) and missed runs (balanced, error > 5 cm) per controller",
          lambda: _holdout(frame)),
+        ("pacro's fast strategy against the report's way (pacro's check)",
+         "on every sampled draw both strategies ran, the same cells paired run by run: fall "
+         "and crash rates with Wilson intervals, their difference with Newcombe's paired "
+         "interval, and the paired median error ratio fast / baseline over the runs both "
+         "balanced with its bootstrap interval", lambda: _strategies(frame)),
     ]  # fmt: skip
     out = []
     for title, criterion, check in claims:
@@ -380,6 +439,15 @@ def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
              "0.6 s (the report's crash). Failures: both. Median error: median position error "
              "of the runs that balanced (setpoints: last 0.6 s). Every dataset is exact-state, "
              "beta 1 and pacro's PMPC formulation unless a claim says otherwise.",
+             "",
+             "Datasets: a whole grid is judged only when complete; a sampled dataset (\"sampled "
+             "n of N, seed s\") is the seeded draw of `pacro sweep setpoints --sample`, "
+             "stratified over configuration x H x f (4 or 5 of each stratum's 18 runs), the "
+             "same cells for both strategies. Intervals are 95 %: Wilson for a rate, Newcombe "
+             "for a difference of rates (paired where the runs are), a seeded bootstrap for a "
+             "median ratio. A verdict word comes from the estimates; a part whose interval "
+             "reaches across the criterion's boundary is listed as not resolved: another draw "
+             "of runs could turn it.",
              ""]  # fmt: skip
     lines += ["Known differences from the report's setup, which explain most of what does not "
               "reproduce:", "",

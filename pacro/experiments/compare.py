@@ -1,13 +1,15 @@
-"""Two sweeps of the same grid, cell by cell: falls, deadline misses and solver time.
+"""Two sweeps of the same grid, run by run: falls, crashes, errors, deadline misses, solver time.
 
-The instrument of the robust-control issue: a strategy change is judged on every
-(controller, configuration, horizon, factor) cell against the other sweep, never on totals.
+A strategy is judged against another on the runs both hold, paired: per controller, the fall
+and crash rates with their Wilson intervals, the paired interval of their difference and the
+paired median error ratio with its bootstrap interval; then every (controller, configuration,
+horizon, factor) cell, never totals alone.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import pandas as pd
@@ -15,7 +17,7 @@ import pandas as pd
 from .._io import write_atomic
 from ..exceptions import OutputError
 from .outcomes import outcomes
-from .rates import per_10k, rate_text
+from .rates import interval_text, median_ratio, paired_difference, per_10k, rate_text
 from .store import ResultStore
 
 CELL = ["controller", "configuration", "horizon", "factor"]
@@ -37,6 +39,10 @@ class Comparison:
         unmatched: Runs only one of the two holds.
         probe_ms: Median host probe of A's runs, and of those with deadline misses [ms]
             (:func:`~pacro.experiments.probe.host_probe_ms`; NaN where no record has one).
+        summary: One row per controller: paired runs, falls and crashes of each, their
+            paired differences A - B with 95 % intervals (``(estimate, low, high)``), runs
+            both balanced and the median over them of A's position error over B's, with its
+            bootstrap 95 % interval.
     """
 
     name_a: str
@@ -45,6 +51,7 @@ class Comparison:
     runs: int
     unmatched: int
     probe_ms: tuple[float, float] = (float("nan"), float("nan"))
+    summary: pd.DataFrame = field(default_factory=pd.DataFrame)
 
     @property
     def worse_cells(self) -> pd.DataFrame:
@@ -69,6 +76,18 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
         OutputError: A folder holds no records, or the two share no run.
     """
     a, b = ResultStore(folder_a).load(), ResultStore(folder_b).load()
+    try:
+        return compare_frames(a, b, _label(a, Path(folder_a)), _label(b, Path(folder_b)))
+    except ValueError as e:
+        raise OutputError(str(folder_b), f"no run in common with {folder_a}") from e
+
+
+def compare_frames(a: pd.DataFrame, b: pd.DataFrame, name_a: str, name_b: str) -> Comparison:
+    """Match the runs of two record tables by their settings (all but the strategy).
+
+    Raises:
+        ValueError: The two share no run.
+    """
     if "solves" not in a:  # records without their solve count (hand-made)
         a = a.assign(solves=float("nan"))
     a = a.rename(columns={"host_probe_ms": "probe_a"})
@@ -77,7 +96,7 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     merged = a.merge(b, on=keys, suffixes=("_a", "_b"), how="outer", indicator=True)
     both = merged[merged["_merge"] == "both"].copy()  # one block: cheap to add columns to
     if both.empty:
-        raise OutputError(str(folder_b), f"no run in common with {folder_a}")
+        raise ValueError("no run in common")
     # One rule (pacro.runs.outcome): a fall is a fall; a failed run is counted apart.
     oa = outcomes(both.rename(columns=lambda c: c.removesuffix("_a")))
     ob = outcomes(both.rename(columns=lambda c: c.removesuffix("_b")))
@@ -101,8 +120,42 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     probe = (pd.to_numeric(both["probe_a"], errors="coerce") if "probe_a" in both
              else pd.Series(float("nan"), index=both.index))  # fmt: skip
     probe_ms = (float(probe.median()), float(probe[marked["missed"]].median()))
-    return Comparison(_label(a, Path(folder_a)), _label(b, Path(folder_b)), cells,
-                      len(both), int((merged["_merge"] != "both").sum()), probe_ms)  # fmt: skip
+    up = ("balanced", "missed")  # the pendulum stayed up, the error is measured
+    marked["ok_both"] = oa.isin(up) & ob.isin(up)
+    summary = pd.DataFrame([_controller_row(c, m) for c, m in
+                            marked.groupby("controller", sort=True)])  # fmt: skip
+    return Comparison(name_a, name_b, cells, len(both),
+                      int((merged["_merge"] != "both").sum()), probe_ms, summary)  # fmt: skip
+
+
+def _controller_row(controller: str, m: pd.DataFrame) -> dict:
+    """A controller's paired rates, their differences and the paired error ratio."""
+    n = len(m)
+    ok = m[m["ok_both"]]
+    row = {"controller": controller, "runs": n}
+    for what, x, y in (("falls", m["fa"], m["fb"]), ("crashes", m["ca"], m["cb"])):
+        row[f"{what}_a"], row[f"{what}_b"] = int(x.sum()), int(y.sum())
+        row[f"{what}_difference"] = paired_difference(int((x & y).sum()), int((x & ~y).sum()),
+                                                      int((~x & y).sum()), n)  # fmt: skip
+    row["balanced_both"] = len(ok)
+    row["error_ratio"] = median_ratio(ok["position_error_m_a"].to_numpy(),
+                                      ok["position_error_m_b"].to_numpy())  # fmt: skip
+    return row
+
+
+def summary_markdown(c: Comparison) -> str:
+    """The per-controller table: rates, their paired difference, the paired error ratio."""
+    a, b = c.name_a, c.name_b
+    lines = [f"| controller | paired runs | P(fall) {a} | P(fall) {b} | P(fall) {a} - {b} | "
+             f"P(crash) {a} | P(crash) {b} | P(crash) {a} - {b} | both balanced | median "
+             f"error {a} / {b} |", "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for r in c.summary.itertuples():
+        lines.append(f"| {r.controller} | {r.runs} | {rate_text(r.falls_a, r.runs)} | "
+                     f"{rate_text(r.falls_b, r.runs)} | {interval_text(r.falls_difference)} | "
+                     f"{rate_text(r.crashes_a, r.runs)} | {rate_text(r.crashes_b, r.runs)} | "
+                     f"{interval_text(r.crashes_difference)} | {r.balanced_both} | "
+                     f"{interval_text(r.error_ratio, '.3g')} |")  # fmt: skip
+    return "\n".join(lines)
 
 
 def _probe_text(c: Comparison) -> str:
@@ -139,6 +192,11 @@ def comparison_markdown(c: Comparison, command: str = "") -> str:
              + _probe_text(c) + ".",
              f"- Total solver time: {a} {t['solver_a_s'].sum():.0f} s, {b} "
              f"{t['solver_b_s'].sum():.0f} s ({c.solver_ratio:.1f}x).", "",
+             "Per controller, paired run by run: rates with their 95 % Wilson intervals, the "
+             "difference with Newcombe's paired 95 % interval, and the median over the runs "
+             "both balanced of the ratio of their position errors, with its bootstrap 95 % "
+             "interval (below 1: " + a + " is more accurate).", "",
+             summary_markdown(c), "",
              "P(fall) and P(crash): share of the cell's runs (over every replica of a "
              "`--replicas` grid) with its 95 % Wilson interval.", "",
              "| controller | configuration | H | f | runs | falls " + a + " | falls " + b +

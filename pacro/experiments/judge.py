@@ -28,6 +28,7 @@ from .._io import write_atomic
 from .._registry import lookup
 from ..exceptions import InputError, ParameterError
 from .grid import RunSpec
+from .rates import mcnemar_p, median_ratio
 from .store import ResultStore
 
 SET_FILE = Path(__file__).parent / "judge_set.json"
@@ -191,27 +192,6 @@ def read_judge(folder: str | Path, judge_set: JudgeSet) -> tuple[dict, pd.DataFr
 
 
 # -- statistics ----------------------------------------------------------------------------------
-
-
-def mcnemar_p(worse: int, better: int) -> float:
-    """One-sided exact McNemar p: the chance of ``worse`` or more of the discordant pairs."""
-    from scipy.stats import binomtest
-
-    n = worse + better
-    return 1.0 if n == 0 else float(binomtest(worse, n, 0.5, alternative="greater").pvalue)
-
-
-def median_ratio(a: np.ndarray, b: np.ndarray, resamples: int, seed: int
-                 ) -> tuple[float, float, float]:  # fmt: skip
-    """Median of ``a / b`` over pairs, with a bootstrap 95 % interval (NaN without pairs)."""
-    ratio = np.asarray(a, dtype=float) / np.asarray(b, dtype=float)
-    ratio = ratio[np.isfinite(ratio)]
-    if ratio.size == 0:
-        return math.nan, math.nan, math.nan
-    rng = np.random.default_rng(seed)
-    boot = np.median(ratio[rng.integers(0, ratio.size, (resamples, ratio.size))], axis=1)
-    lo, hi = np.percentile(boot, [2.5, 97.5])
-    return float(np.median(ratio)), float(lo), float(hi)
 
 
 def _failed(frame: pd.DataFrame) -> pd.Series:
