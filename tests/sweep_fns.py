@@ -45,3 +45,11 @@ def weakened(spec):
     config = spec.run_config()
     config = replace(config, mpc=replace(config.mpc, horizon=5, factor=1))
     return ok_record(spec, run(spec.build_task(), config).summary())
+
+
+def provenance_state(spec):
+    """No simulation: whether this run's process already held the provenance when it began."""
+    from pacro._provenance import provenance
+
+    cached = provenance.cache_info().currsize == 1
+    return {"key": spec.key, "cached": cached, "fingerprint": provenance()["fingerprint"]}

@@ -101,6 +101,14 @@ def test_a_raising_run_is_recorded_and_the_others_complete(tmp_path):
     assert recs["x"]["status"] == "ok" and recs["x"]["position_error_m"] > 0
 
 
+def test_runs_fork_from_a_server_that_computed_the_provenance_once():
+    from pacro._provenance import provenance
+
+    out = list(LocalExecutor(1).map(sweep_fns.provenance_state, _specs()[:2]))
+    assert [r["cached"] for _, r in out] == [True, True]  # no run pays for git and hashing
+    assert {r["fingerprint"] for _, r in out} == {provenance()["fingerprint"]}
+
+
 def test_a_dying_worker_is_recorded_and_the_sweep_goes_on(tmp_path):
     _, _, recs = _sweep(tmp_path, LocalExecutor(1), sweep_fns.segfaulting)
     assert recs["y"]["status"] == "failed"

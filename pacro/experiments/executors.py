@@ -74,8 +74,9 @@ def _child(fn: RunFn, spec: RunSpec, conn: Connection, core: int | None) -> None
 class LocalExecutor:
     """A pool of local processes, one fresh process per run, each pinned to its own core.
 
-    Processes fork from a server that has already imported pacro (no per-run import cost) and
-    never from the caller, which may hold threads (OpenMP, Dask, progress bars).
+    Processes fork from a server that has already imported pacro and computed the records'
+    provenance (:mod:`._preload`: no per-run import or provenance cost), and never from the
+    caller, which may hold threads (OpenMP, Dask, progress bars).
 
     Args:
         workers: Runs at a time (default: the number of cores available).
@@ -95,7 +96,7 @@ class LocalExecutor:
     def map(self, fn: RunFn, specs: Iterable[RunSpec]) -> Iterator[tuple[RunSpec, dict]]:
         """Run every spec in its own process; yield ``(spec, record)`` as each finishes."""
         ctx = mp.get_context("forkserver")
-        ctx.set_forkserver_preload(["pacro.experiments.record", "pacro.control"])
+        ctx.set_forkserver_preload(["pacro.experiments._preload"])
         queue = deque(specs)
         free = list(range(self.workers))
         running: dict[Connection, tuple[mp.process.BaseProcess, RunSpec, int]] = {}
