@@ -42,7 +42,7 @@ declare -A SWEEPS=(
   [exp1_pmpc_baseline_report]="setpoints --controller pmpc --strategy baseline --preset report --out $R/exp1_pmpc_baseline_report"
   [exp1_mpc_fast_report]="setpoints --controller mpc --preset report --out $R/exp1_mpc_fast_report"
   # Issue 32: the comparison with the report's way by paired sampling. Per controller 160 of
-  # experiment 1's 324 cells (stratified over configuration x H x f, seed 0), the same cells
+  # experiment 1's 648 cells (stratified over configuration x H x f, seed 0), the same cells
   # for both strategies; the closest replication (report preset) on the same draw; the
   # held-out grid, 144 of its 288 cells per controller (288 of 576 runs per strategy).
   [exp1_fast_sample160]="setpoints --controller mpc,pmpc --sample 160 --out $R/exp1_fast_sample160"
@@ -51,6 +51,12 @@ declare -A SWEEPS=(
   [exp1_report_baseline_sample160]="setpoints --controller mpc,pmpc --preset report --strategy baseline --sample 160 --out $R/exp1_report_baseline_sample160"
   [holdout_fast_sample144]="setpoints --grid holdout --controller mpc,pmpc --sample 144 --out $R/holdout_fast_sample144"
   [holdout_baseline_sample144]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --sample 144 --out $R/holdout_baseline_sample144"
+  # Tables III and IV: the report's headline rows, each strategy and preset (the paths half
+  # is the tables_iii_iv_paths entry, into the same folder).
+  [tables_iii_iv]="setpoints --task x,0.1,-1 --config rotated --horizon 20 --factor 4 --controller mpc,pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
+  [tables_iii_iv_paths]="paths --shape circle,spiral --plane xz,xy --config rotated --controller pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
+  # The beta study the report's way: its PMPC formulation and solving.
+  [beta_pmpc_baseline]="setpoints --controller pmpc --config rotated --horizon 20 --factor 4 --beta 0.8,1.0,1.2,1.4 --pmpc-formulation report --strategy baseline --out $R/beta_pmpc_baseline"
   # The paths (circle, spiral, figure eight in three planes), MPC and PMPC, rotated.
   [paths]="paths --config rotated --out $R/paths"
 )
@@ -59,7 +65,9 @@ ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc paths holdout_fast
        exp1_mpc_baseline_fast_fall_cells exp1_pmpc_fast_replicas_f4 exp1_mpc_fast_report
        exp1_mpc_baseline_default exp1_pmpc_baseline_default exp1_mpc_baseline_replicas_f4
        exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
-       exp1_pmpc_baseline_report)
+       exp1_pmpc_baseline_report exp1_fast_sample160 exp1_baseline_sample160
+       exp1_report_fast_sample160 exp1_report_baseline_sample160 holdout_fast_sample144
+       holdout_baseline_sample144 tables_iii_iv tables_iii_iv_paths beta_pmpc_baseline)
 if [ "${1:-}" = "--pages" ]; then
   set --  # no sweep: the pages alone
   NAMES=()
@@ -91,7 +99,10 @@ pairs=("exp1_mpc_fast_default exp1_mpc_baseline_default"
        "exp1_pmpc_fast_default exp1_pmpc_baseline_default"
        "exp1_mpc_fast_replicas_f4 exp1_mpc_baseline_replicas_f4"
        "exp1_pmpc_fast_replicas_f4 exp1_pmpc_baseline_replicas_f4"
-       "holdout_fast holdout_baseline")
+       "holdout_fast holdout_baseline"
+       "exp1_fast_sample160 exp1_baseline_sample160"
+       "exp1_report_fast_sample160 exp1_report_baseline_sample160"
+       "holdout_fast_sample144 holdout_baseline_sample144")
 for pair in "${pairs[@]}"; do
   read -r a b <<<"$pair"
   if [ -d "$R/$a/records" ] && [ -d "$R/$b/records" ]; then

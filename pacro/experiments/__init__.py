@@ -1,7 +1,12 @@
-"""Experiments: grids of closed-loop runs, executors (local pool, Dask), result store, report."""
+"""Experiments: grids of closed-loop runs, executors (local pool, Dask), result store, report.
+
+The judge (:mod:`pacro.experiments.judge`) is used as ``from pacro.experiments.judge import
+judge``: its module and its function share the name, so the package re-exports only its
+types and loaders.
+"""
 
 from .claims import Claim, check_claims, load_all, write_claims
-from .compare import Comparison, compare, comparison_markdown, write_comparison
+from .compare import Comparison, compare, compare_frames, comparison_markdown, write_comparison
 from .executors import DaskExecutor, Executor, LocalExecutor, available_cores
 from .grid import (
     PATH_SHAPES,
@@ -12,7 +17,18 @@ from .grid import (
     TASK_KINDS,
     RunSpec,
     path_grid,
+    sample_cells,
     setpoint_grid,
+)
+from .judge import (
+    JudgeInputError,
+    JudgeSet,
+    JudgeVerdict,
+    SliceVerdict,
+    Thresholds,
+    load_judge_set,
+    load_thresholds,
+    verdict_markdown,
 )
 from .probe import host_probe_ms
 from .record import STATUSES, execute, failed_record, flatten, ok_record
@@ -35,7 +51,17 @@ __all__ = [
     "render_rig_page",
     "write_rig_page",
     "compare",
+    "compare_frames",
     "comparison_markdown",
+    "JudgeInputError",
+    "JudgeSet",
+    "JudgeVerdict",
+    "SliceVerdict",
+    "Thresholds",
+    "load_judge_set",
+    "load_thresholds",
+    "verdict_markdown",
+    "sample_cells",
     "write_comparison",
     "PATH_SHAPES",
     "PLANES",
