@@ -14,10 +14,30 @@ import math
 import numpy as np
 import pandas as pd
 
+from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
 from .rates import difference, interval_text, rate_text, ratio_of_medians
 
 Interval = tuple[float, float, float]
+REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [deg], solver [s]
+    ("setpoint", "mpc"): (9.237e-2, 2.284e-1, 7.924),
+    ("setpoint", "pmpc"): (7.065e-3, 4.298e-2, 6.011),
+    ("circle", "pmpc"): (6.32e-3, None, 6.89),
+    ("spiral", "pmpc"): (6.77e-3, None, 6.87),
+}
+
+
+def whole(frame: pd.DataFrame) -> pd.DataFrame:
+    """The records of whole grids (not of a sampled draw)."""
+    return frame[frame["sample"] == 0] if "sample" in frame else frame
+
+
+def report_setpoints(frame: pd.DataFrame) -> pd.Series:
+    """Rows of the report's 18 setpoints (not the held-out grid's, nor other tasks)."""
+    keys = set(REPORT_SETPOINTS)
+    return pd.Series([(d, dist, o) in keys for d, dist, o in
+                      zip(frame["direction"], frame["distance"], frame["orientation"],
+                          strict=True)], index=frame.index)  # fmt: skip
 
 
 class Verdict:
@@ -231,3 +251,75 @@ def pmpc_vs_mpc_unpaired(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str
            "median error PMPC": np.median(errors(pmpc)),
            "median error PMPC / MPC": _iv(r, ".3g")}  # fmt: skip
     return row, v.text()
+
+
+BINDING_SHARE = 0.01
+"""The angle barrier binds in a beta study when it is active at >= 1 % of the online nodes
+(the mean over its runs at beta < 1); below that, beta cannot change much and the claim is
+untestable there."""
+
+
+def beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    part = frame[(frame["task"] == "setpoint") & (frame["controller"] == "pmpc")
+                 & (frame["configuration"] == "rotated") & (frame["horizon"] == 20)
+                 & (frame["factor"] == 4) & (frame["preset"] == "default")
+                 & (frame["joint_noise"] == 0.0) & report_setpoints(frame)]  # fmt: skip
+    if part["beta"].nunique() < 2:
+        return pd.DataFrame(), "no beta study below the folder"
+    verdicts, tables = [], []
+    if "angle_barrier_active" not in part:
+        part = part.assign(angle_barrier_active=math.nan)
+    for (strategy, form), sub in part.groupby(["strategy", "pmpc_formulation"]):
+        t = summary(sub, ["beta"]).assign(strategy=strategy, formulation=form)
+        share = sub.groupby("beta")["angle_barrier_active"].mean()
+        t["barrier active"] = t["beta"].map(share)
+        tables.append(t)
+        s = t.set_index("beta")
+        name = f"{strategy}, {form} formulation"
+        if 1.0 not in s.index:
+            continue
+        one = s.loc[1.0]
+        lower, higher = s[s.index < 1.0], s[s.index > 1.0]
+        binding = lower["barrier active"].mean() if len(lower) else math.nan
+        if not binding >= BINDING_SHARE:  # NaN (records without the share) included
+            verdicts.append(f"{name}: untestable (the barrier is active at "
+                            f"{binding:.1%} of the nodes at beta < 1)")  # fmt: skip
+            continue
+        unstable = bool((lower["failures"] > one["failures"]).all()) if len(lower) else None
+        no_gain = bool((higher["median_error_m"] >= 0.9 * one["median_error_m"]).all()
+                       and (higher["failures"] >= one["failures"]).all()) if len(higher) \
+            else None  # fmt: skip
+        verdicts.append(f"{name} (barrier active at {binding:.1%} of the nodes at beta < 1): "
+                        f"beta < 1 fails more than beta = 1: {unstable}; beta > 1 no gain "
+                        f"(error not 10 % lower, no fewer failures): {no_gain}")  # fmt: skip
+    return pd.concat(tables, ignore_index=True), "; ".join(verdicts)
+
+
+def tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
+    rows = []
+    for (task, controller), (pos, ang, solver) in REPORT_TABLES.items():
+        sel = whole(frame)
+        sel = sel[(sel["task"] == task) & (sel["controller"] == controller)
+                  & (sel["configuration"] == "rotated") & (sel["horizon"] == 20)
+                  & (sel["factor"] == 4) & (sel["beta"] == 1.0) & (sel["joint_noise"] == 0.0)
+                  & (sel["pmpc_formulation"] == "pacro")]  # fmt: skip
+        if task == "setpoint":
+            sel = sel[(sel["direction"] == "x") & (sel["distance"] == 0.1)
+                      & (sel["orientation"] == -1)]  # fmt: skip
+        else:
+            sel = sel[sel["plane"] == ("xz" if task == "circle" else "xy")]
+        for _, r in sel.iterrows():
+            rows.append({"task": task, "controller": controller, "strategy": r["strategy"],
+                         "preset": r["preset"], "status": r["status"],
+                         "position error [m]": r["position_error_m"],
+                         "report position error [m]": pos,
+                         "angle error [deg]": r["angle_error_deg"], "report angle [deg]": ang,
+                         "solver time [s]": r["solver_time_s"],
+                         "report solver time [s]": solver})  # fmt: skip
+    t = pd.DataFrame(rows)
+    if t.empty:
+        return t, "no headline run below the folder"
+    ok = t[t["status"] == "ok"]
+    within = int((ok["position error [m]"] <= ok["report position error [m]"]).sum())
+    return t, (f"{within} of {len(t)} rows balance with a position error at or below the "
+               f"report's")

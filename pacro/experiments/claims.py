@@ -26,18 +26,17 @@ import pandas as pd
 from .._io import write_atomic
 from ..exceptions import OutputError
 from . import _claim_checks as checks
+from ._claim_checks import BINDING_SHARE, REPORT_TABLES  # noqa: F401  (the claims' API)
+from ._claim_checks import beta as _beta
+from ._claim_checks import report_setpoints as _report_setpoints
+from ._claim_checks import tables_iii_iv as _tables_iii_iv
+from ._claim_checks import whole as _whole
+from ._claims_page import claims_markdown
 from .compare import compare_frames
-from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
 from .rates import interval_text, median_ratio, paired_difference, rate_text
 from .store import ResultStore
 
-REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [deg], solver [s]
-    ("setpoint", "mpc"): (9.237e-2, 2.284e-1, 7.924),
-    ("setpoint", "pmpc"): (7.065e-3, 4.298e-2, 6.011),
-    ("circle", "pmpc"): (6.32e-3, None, 6.89),
-    ("spiral", "pmpc"): (6.77e-3, None, 6.87),
-}
 EXP1_RUNS = 648
 """Runs of a complete experiment-1 grid per controller; a whole grid with fewer is not judged
 (its sample is)."""
@@ -103,24 +102,12 @@ def load_all(root: str | Path) -> pd.DataFrame:
     return frame.drop_duplicates(["key", "sample", "sample_seed"]).copy()
 
 
-def _whole(frame: pd.DataFrame) -> pd.DataFrame:
-    return frame[frame["sample"] == 0] if "sample" in frame else frame
-
-
 def _draws(frame: pd.DataFrame) -> list[tuple[int, int, pd.DataFrame]]:
     """``(cells per controller, seed, records)`` of every sampled draw."""
     if "sample" not in frame:
         return []
     part = frame[frame["sample"] > 0]
     return [(int(n), int(s), d) for (n, s), d in part.groupby(["sample", "sample_seed"])]
-
-
-def _report_setpoints(frame: pd.DataFrame) -> pd.Series:
-    """Rows of the report's 18 setpoints (not the held-out grid's, nor other tasks)."""
-    keys = set(REPORT_SETPOINTS)
-    return pd.Series([(d, dist, o) in keys for d, dist, o in
-                      zip(frame["direction"], frame["distance"], frame["orientation"],
-                          strict=True)], index=frame.index)  # fmt: skip
 
 
 def _exp1(frame: pd.DataFrame, controller: str, strategy: str, preset: str) -> pd.DataFrame:
@@ -218,78 +205,6 @@ def _pmpc_vs_mpc(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                 rows.append({"dataset": name, **row})
                 verdicts.append(f"{name}, {scope}: {verdict}")
     return pd.DataFrame(rows), "; ".join(verdicts) or "no dataset with both controllers"
-
-
-BINDING_SHARE = 0.01
-"""The angle barrier binds in a beta study when it is active at >= 1 % of the online nodes
-(the mean over its runs at beta < 1); below that, beta cannot change much and the claim is
-untestable there."""
-
-
-def _beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    part = frame[(frame["task"] == "setpoint") & (frame["controller"] == "pmpc")
-                 & (frame["configuration"] == "rotated") & (frame["horizon"] == 20)
-                 & (frame["factor"] == 4) & (frame["preset"] == "default")
-                 & (frame["joint_noise"] == 0.0) & _report_setpoints(frame)]  # fmt: skip
-    if part["beta"].nunique() < 2:
-        return pd.DataFrame(), "no beta study below the folder"
-    verdicts, tables = [], []
-    if "angle_barrier_active" not in part:
-        part = part.assign(angle_barrier_active=math.nan)
-    for (strategy, form), sub in part.groupby(["strategy", "pmpc_formulation"]):
-        t = checks.summary(sub, ["beta"]).assign(strategy=strategy, formulation=form)
-        share = sub.groupby("beta")["angle_barrier_active"].mean()
-        t["barrier active"] = t["beta"].map(share)
-        tables.append(t)
-        s = t.set_index("beta")
-        name = f"{strategy}, {form} formulation"
-        if 1.0 not in s.index:
-            continue
-        one = s.loc[1.0]
-        lower, higher = s[s.index < 1.0], s[s.index > 1.0]
-        binding = lower["barrier active"].mean() if len(lower) else math.nan
-        if not binding >= BINDING_SHARE:  # NaN (records without the share) included
-            verdicts.append(f"{name}: untestable (the barrier is active at "
-                            f"{binding:.1%} of the nodes at beta < 1)")  # fmt: skip
-            continue
-        unstable = bool((lower["failures"] > one["failures"]).all()) if len(lower) else None
-        no_gain = bool((higher["median_error_m"] >= 0.9 * one["median_error_m"]).all()
-                       and (higher["failures"] >= one["failures"]).all()) if len(higher) \
-            else None  # fmt: skip
-        verdicts.append(f"{name} (barrier active at {binding:.1%} of the nodes at beta < 1): "
-                        f"beta < 1 fails more than beta = 1: {unstable}; beta > 1 no gain "
-                        f"(error not 10 % lower, no fewer failures): {no_gain}")  # fmt: skip
-    return pd.concat(tables, ignore_index=True), "; ".join(verdicts)
-
-
-def _tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
-    rows = []
-    for (task, controller), (pos, ang, solver) in REPORT_TABLES.items():
-        sel = _whole(frame)
-        sel = sel[(sel["task"] == task) & (sel["controller"] == controller)
-                  & (sel["configuration"] == "rotated") & (sel["horizon"] == 20)
-                  & (sel["factor"] == 4) & (sel["beta"] == 1.0) & (sel["joint_noise"] == 0.0)
-                  & (sel["pmpc_formulation"] == "pacro")]  # fmt: skip
-        if task == "setpoint":
-            sel = sel[(sel["direction"] == "x") & (sel["distance"] == 0.1)
-                      & (sel["orientation"] == -1)]  # fmt: skip
-        else:
-            sel = sel[sel["plane"] == ("xz" if task == "circle" else "xy")]
-        for _, r in sel.iterrows():
-            rows.append({"task": task, "controller": controller, "strategy": r["strategy"],
-                         "preset": r["preset"], "status": r["status"],
-                         "position error [m]": r["position_error_m"],
-                         "report position error [m]": pos,
-                         "angle error [deg]": r["angle_error_deg"], "report angle [deg]": ang,
-                         "solver time [s]": r["solver_time_s"],
-                         "report solver time [s]": solver})  # fmt: skip
-    t = pd.DataFrame(rows)
-    if t.empty:
-        return t, "no headline run below the folder"
-    ok = t[t["status"] == "ok"]
-    within = int((ok["position error [m]"] <= ok["report position error [m]"]).sum())
-    return t, (f"{within} of {len(t)} rows balance with a position error at or below the "
-               f"report's")
 
 
 def _holdout_part(frame: pd.DataFrame) -> pd.DataFrame:
@@ -426,59 +341,6 @@ def check_claims(frame: pd.DataFrame) -> list[Claim]:
         table, verdict = check()
         out.append(Claim(title, criterion, table, verdict))
     return out
-
-
-def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
-    """The claims page."""
-    lines = ["# The report's claims against pacro's sweeps", "",
-             "Generated by `pacro sweep claims benchmarks/results/experiments` from the sweep "
-             "folders beside this page, which these commands produced:", "",
-             *[f"    {c}" for c in commands], "",
-             "Falls: runs whose pendulum fell (tilt > 45 deg or unstable simulation). "
-             "Crashes: setpoint runs that stayed up with a mean tilt above 10 deg over the last "
-             "0.6 s (the report's crash). Failures: both. Median error: median position error "
-             "of the runs that balanced (setpoints: last 0.6 s). Every dataset is exact-state, "
-             "beta 1 and pacro's PMPC formulation unless a claim says otherwise.",
-             "",
-             "Datasets: a whole grid is judged only when complete; a sampled dataset (\"sampled "
-             "n of N, seed s\") is the seeded draw of `pacro sweep setpoints --sample`, "
-             "stratified over configuration x H x f (4 or 5 of each stratum's 18 runs), the "
-             "same cells for both strategies. Intervals are 95 %: Wilson for a rate, Newcombe "
-             "for a difference of rates (paired where the runs are), a seeded bootstrap for a "
-             "median ratio. A verdict word comes from the estimates; a part whose interval "
-             "reaches across the criterion's boundary is listed as not resolved: another draw "
-             "of runs could turn it.",
-             ""]  # fmt: skip
-    lines += ["Known differences from the report's setup, which explain most of what does not "
-              "reproduce:", "",
-              "- The default preset uses the lab's torque limits (150, 125, 40, 60 N m), ten "
-              "times below the report's model files (1500, 1250, 400, 600 N m; the `report` "
-              "preset), and Barrett's inertias in the link frames; the report preset "
-              "reproduces the report's files, mistakes included. The closest replication is "
-              "the report preset with `--strategy baseline`.",
-              "- The report tuned the cost weights per configuration; pacro uses one set for "
-              "all four, so configuration rankings partly measure how well one set suits each.",
-              "- `baseline` is the report's solving: full actuation with zero hinge bounds, up "
-              "to 100 cold BoxFDDP iterations per solve at Crocoddyl's stopping threshold, "
-              "each solve's torque held. `fast` is pacro's real-time strategy: solves "
-              "warm-started from the previous solution and its last regularisation (divided "
-              "by 10 between solves for plain MPC, kept for PMPC), stopping at a threshold of "
-              "1e-3 or at a deadline budget of 1 to 20 iterations; penalised hinge inputs; a "
-              "10 % torque margin; feedback gains between solves for PMPC and on paths (plain "
-              "MPC on a setpoint holds each solve's torque); the smooth weights (a "
-              "joint-acceleration cost about the plan's accelerations, lighter tilt weights) "
-              "in PMPC and on paths; plain MPC on a path stretches the last half of its nodes.",
-              "- pacro's PMPC adds a quadratic upright cost and a terminal pull towards the "
-              "plan to the report's clipped angle barrier; `--pmpc-formulation report` drops "
-              "both (claim 8 runs both).",
-              "- Falls are counted at 45 deg tilt; the report gave no fall counts and judged a "
-              "mean angle above 10 deg a crash, which the failures include.", ""]  # fmt: skip
-    for i, c in enumerate(claims, 1):
-        lines += [f"## {i}. {c.title}", "", f"Criterion: {c.criterion}.", "",
-                  f"**Verdict:** {c.verdict}.", ""]  # fmt: skip
-        if not c.table.empty:
-            lines += [c.table.to_markdown(index=False, floatfmt=".3g"), ""]
-    return "\n".join(lines)
 
 
 def write_claims(root: str | Path, out: str | Path | None = None) -> Path:
