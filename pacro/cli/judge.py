@@ -6,8 +6,8 @@ from pathlib import Path
 
 import click
 
+from ._choices import RegistryChoice, names_of
 from ._errors import EXIT_FAILED, _handle_errors
-from ._run_options import RegistryChoice, names_of
 
 
 @click.command("judge")

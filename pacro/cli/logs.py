@@ -7,9 +7,9 @@ from pathlib import Path
 
 import click
 
+from ._choices import RegistryChoice, names_of
 from ._errors import _handle_errors
 from ._paths import LOG_PATH, REFERENCE_PATH
-from ._run_options import RegistryChoice, names_of
 
 
 def _format_option(func):

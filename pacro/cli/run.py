@@ -9,9 +9,10 @@ from typing import Any
 import click
 
 from ..models import PRESETS
+from ._choices import RegistryChoice, names_of
 from ._errors import EXIT_FAILED, _handle_errors
 from ._paths import LOG_PATH, REFERENCE_PATH
-from ._run_options import RegistryChoice, RunCommand, names_of, run_extras, settings_params
+from ._run_options import RunCommand, run_extras, settings_params
 
 
 class _DelayType(click.ParamType):

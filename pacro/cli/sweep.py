@@ -73,7 +73,7 @@ def _setpoints(values: tuple[str, ...]) -> list[tuple[str, float, int]]:
 def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     """Options shared by the sweep commands."""
     from ..models import PRESETS, REPORT_CONFIGURATIONS
-    from ._run_options import LazyOption, names_of
+    from ._choices import LazyOption, names_of
 
     controllers, strategies = names_of("control", "CONTROLLERS"), names_of("control", "STRATEGIES")
     formulations = names_of("control", "PMPC_FORMULATIONS")
