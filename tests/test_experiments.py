@@ -422,6 +422,11 @@ def test_compare_matches_runs_and_counts_cells(tmp_path):
     assert (f4.falls_a, f4.falls_b, f4.a_only, f4.misses_a, f4.runs_missing_a) == (1, 0, 1, 3, 1)
     assert list(c.worse_cells["factor"]) == [4]
     assert c.solver_ratio == pytest.approx(10.0)
+    # per controller, paired: 1 fall against 2, no run where both fell
+    row = c.summary.iloc[0]
+    assert (row.runs, row.falls_a, row.falls_b) == (4, 1, 2)
+    assert row.falls_difference[0] == pytest.approx(-0.25)
+    assert row.falls_difference[1] < -0.25 < row.falls_difference[2]
     result = CliRunner().invoke(main, ["sweep", "compare", str(tmp_path / "a"),
                                        str(tmp_path / "b"), "--out", str(tmp_path / "c.md")])
     assert result.exit_code == 0, result.output

@@ -138,8 +138,11 @@ def _controller_row(controller: str, m: pd.DataFrame) -> dict:
         row[f"{what}_difference"] = paired_difference(int((x & y).sum()), int((x & ~y).sum()),
                                                       int((~x & y).sum()), n)  # fmt: skip
     row["balanced_both"] = len(ok)
-    row["error_ratio"] = median_ratio(ok["position_error_m_a"].to_numpy(),
-                                      ok["position_error_m_b"].to_numpy())  # fmt: skip
+    if "position_error_m_a" in ok and "position_error_m_b" in ok:
+        row["error_ratio"] = median_ratio(ok["position_error_m_a"].to_numpy(),
+                                          ok["position_error_m_b"].to_numpy())  # fmt: skip
+    else:  # records without errors (hand-made)
+        row["error_ratio"] = (math.nan, math.nan, math.nan)
     return row
 
 
