@@ -102,3 +102,6 @@ def test_claims_are_judged_on_samples_and_the_strategies_paired(tmp_path):
     page = (tmp_path / "README.md").read_text()
     assert "not measured" not in page and "incomplete" not in page
     assert "## 11. pacro's fast strategy against the report's way" in page
+    glance = page.split("## The verdicts at a glance")[1].split("## 1.")[0]
+    row = next(x for x in glance.splitlines() if x.startswith("| baseline, default preset"))
+    assert "sampled 20 of 648, seed 5" in row and row.count("|") == 9  # dataset + 7 claims

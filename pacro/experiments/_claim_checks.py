@@ -237,20 +237,22 @@ def directions(part: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     return out.reset_index(), v.text()
 
 
-def pmpc_vs_mpc_unpaired(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str
+def pmpc_vs_mpc_unpaired(mpc: pd.DataFrame, pmpc: pd.DataFrame, name: str
                          ) -> tuple[dict, str]:  # fmt: skip
     """PMPC's median error below MPC's and no more failures, on independent samples."""
     r, d = _err_ratio(pmpc, mpc), _fail_diff(pmpc, mpc)
     v = Verdict()
-    v.below("error", r, 1, f"median error PMPC / MPC {_iv(r, '.3g')}")
+    v.below("error", r, 1, f"unpaired (each controller's cells are drawn apart), {len(pmpc)} "
+            f"PMPC runs: median error PMPC / MPC {_iv(r, '.3g')}")  # fmt: skip
     v.below("failures", d, 0, f"P(failure) PMPC minus MPC {_iv(d)}")
-    row = {"scope": scope, "runs MPC": len(mpc), "runs PMPC": len(pmpc),
+    row = {"dataset": name, "pairing": "unpaired", "runs MPC": len(mpc), "runs PMPC": len(pmpc),
            "P(failure) MPC": rate_text(int(failed(mpc).sum()), len(mpc)),
            "P(failure) PMPC": rate_text(int(failed(pmpc).sum()), len(pmpc)),
            "P(failure) PMPC - MPC": _iv(d), "median error MPC": np.median(errors(mpc)),
            "median error PMPC": np.median(errors(pmpc)),
            "median error PMPC / MPC": _iv(r, ".3g")}  # fmt: skip
     return row, v.text()
+
 
 
 BINDING_SHARE = 0.01

@@ -2,10 +2,38 @@
 
 from __future__ import annotations
 
+import re
 from typing import TYPE_CHECKING
+
+import pandas as pd
 
 if TYPE_CHECKING:
     from .claims import Claim
+
+
+_WORD = re.compile(r"^(?P<dataset>.+?): (?P<word>holds|partly|does not hold)\b")
+
+
+def verdict_matrix(claims: list[Claim]) -> pd.DataFrame:
+    """Dataset x claim number: the verdict word of every per-dataset line (blank where none).
+
+    A dataset is named without its controller (claims 1-6 are judged on MPC, claim 7 on the
+    pair), so one row holds a strategy, preset and draw across the claims.
+    """
+    rows = []
+    for i, c in enumerate(claims, 1):
+        for line in c.verdict.splitlines():
+            m = _WORD.match(line)
+            if m:
+                dataset = m["dataset"].removeprefix("MPC ")
+                rows.append({"dataset": dataset, "claim": str(i), "verdict": m["word"]})
+    if not rows:
+        return pd.DataFrame()
+    t = pd.DataFrame(rows)
+    datasets = sorted(dict.fromkeys(t["dataset"]))
+    numbers = list(dict.fromkeys(t["claim"]))
+    m = t.pivot_table(index="dataset", columns="claim", values="verdict", aggfunc="first")
+    return m.reindex(index=datasets, columns=numbers).fillna("").reset_index()
 
 
 def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
@@ -53,9 +81,15 @@ def claims_markdown(claims: list[Claim], commands: list[str]) -> str:
               "both (claim 8 runs both).",
               "- Falls are counted at 45 deg tilt; the report gave no fall counts and judged a "
               "mean angle above 10 deg a crash, which the failures include.", ""]  # fmt: skip
+    matrix = verdict_matrix(claims)
+    if not matrix.empty:
+        lines += ["## The verdicts at a glance", "",
+                  "Each dataset (claims 1-6 on MPC, claim 7 PMPC against MPC) by claim number; "
+                  "the figures and intervals, and what is not resolved, are in each claim's "
+                  "section below.", "", matrix.to_markdown(index=False), ""]  # fmt: skip
     for i, c in enumerate(claims, 1):
-        lines += [f"## {i}. {c.title}", "", f"Criterion: {c.criterion}.", "",
-                  f"**Verdict:** {c.verdict}.", ""]  # fmt: skip
+        lines += [f"## {i}. {c.title}", "", f"Criterion: {c.criterion}.", "", "**Verdict:**",
+                  "", *[f"- {line}" for line in c.verdict.splitlines()], ""]  # fmt: skip
         if not c.table.empty:
             lines += [c.table.to_markdown(index=False, floatfmt=".3g"), ""]
     return "\n".join(lines)

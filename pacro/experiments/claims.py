@@ -75,7 +75,8 @@ class Claim:
         title: The claim, in the report's words.
         criterion: How it is judged.
         table: The figures.
-        verdict: ``holds``, ``does not hold``, ``partly`` or ``not measured``, with the reason.
+        verdict: Per dataset, one line: its name, ``holds``, ``partly`` or ``does not hold``
+            and the figures with their intervals.
     """
 
     title: str
@@ -148,10 +149,10 @@ def _per_dataset(frame: pd.DataFrame, check: Callable[[pd.DataFrame], tuple[pd.D
     table = pd.concat(tables, ignore_index=True) if tables else pd.DataFrame()
     if not table.empty:
         table = table[["dataset", *[c for c in table.columns if c != "dataset"]]]
-    return table, "; ".join(verdicts) or "no dataset of experiment 1 below the folder"
+    return table, "\n".join(verdicts) or "no dataset of experiment 1 below the folder"
 
 
-def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str, name: str) -> tuple[dict, str]:
+def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, name: str) -> tuple[dict, str]:
     """PMPC against MPC on the same cells (a whole grid), paired run by run."""
     keys = ["configuration", "direction", "distance", "orientation", "horizon", "factor"]
     both = mpc.merge(pmpc, on=keys, suffixes=("_mpc", "_pmpc"))
@@ -163,7 +164,7 @@ def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str, name: str) -> tuple
     r = median_ratio(ok["position_error_m_pmpc"].to_numpy(), ok["position_error_m_mpc"].to_numpy())
     better = float((ok["position_error_m_pmpc"] < ok["position_error_m_mpc"]).mean()) \
         if len(ok) else math.nan  # fmt: skip
-    row = {"dataset": name, "scope": scope, "paired runs": n,
+    row = {"dataset": name, "pairing": "paired", "runs MPC": n, "runs PMPC": n,
            "P(failure) MPC": rate_text(int(fm.sum()), n),
            "P(failure) PMPC": rate_text(int(fp.sum()), n),
            "P(failure) PMPC - MPC": interval_text(d), "both balanced": len(ok),
@@ -172,10 +173,11 @@ def _pair(mpc: pd.DataFrame, pmpc: pd.DataFrame, scope: str, name: str) -> tuple
            "median error PMPC": ok["position_error_m_pmpc"].median(),
            "median error PMPC / MPC": interval_text(r, ".3g")}  # fmt: skip
     v = checks.Verdict()
-    v.below("error", r, 1, f"PMPC more accurate in {better:.0%} of the {len(ok)} pairs both "
-            f"balance, paired median error PMPC / MPC {interval_text(r, '.3g')}")  # fmt: skip
+    v.below("error", r, 1, f"paired: PMPC more accurate in {better:.0%} of the {len(ok)} "
+            f"pairs both balance, median error ratio PMPC / MPC "
+            f"{interval_text(r, '.3g')}")  # fmt: skip
     v.below("failures", d, 0, f"P(failure) PMPC minus MPC {interval_text(d)}")
-    return row, f"{name}, {scope}: {v.text()}"
+    return row, f"{name}: {v.text()}"
 
 
 def _pmpc_vs_mpc(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -186,25 +188,25 @@ def _pmpc_vs_mpc(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
         mpc = _exp1(_whole(frame), "mpc", strategy, preset)
         pmpc = _exp1(_whole(frame), "pmpc", strategy, preset)
         if len(mpc) >= EXP1_RUNS and len(pmpc) >= EXP1_RUNS:
-            for scope, rotated_f4 in (("whole grid, paired", False),
-                                      ("rotated, f = 4 (the report's scope), paired", True)):
+            whole = f"{name}, whole grid ({len(mpc)} runs)"
+            for label, rotated_f4 in ((whole, False),
+                                      (f"{whole}, rotated at f = 4 (the report's scope)", True)):
                 m, p = mpc, pmpc
                 if rotated_f4:
                     m = mpc[(mpc["configuration"] == "rotated") & (mpc["factor"] == 4)]
                     p = pmpc[(pmpc["configuration"] == "rotated") & (pmpc["factor"] == 4)]
-                row, verdict = _pair(m, p, scope, name)
+                row, verdict = _pair(m, p, label)
                 rows.append(row)
                 verdicts.append(verdict)
         for _, seed, draw in _draws(frame):
             m = _exp1(draw, "mpc", strategy, preset)
             p = _exp1(draw, "pmpc", strategy, preset)
             if len(m) and len(p):
-                scope = (f"sampled {len(m)} MPC and {len(p)} PMPC of {EXP1_RUNS} each, seed "
-                         f"{seed}, unpaired (each controller's cells are drawn apart)")
-                row, verdict = checks.pmpc_vs_mpc_unpaired(m, p, scope)
-                rows.append({"dataset": name, **row})
-                verdicts.append(f"{name}, {scope}: {verdict}")
-    return pd.DataFrame(rows), "; ".join(verdicts) or "no dataset with both controllers"
+                label = f"{name}, sampled {len(m)} of {EXP1_RUNS}, seed {seed}"
+                row, verdict = checks.pmpc_vs_mpc_unpaired(m, p, label)
+                rows.append(row)
+                verdicts.append(f"{label}: {verdict}")
+    return pd.DataFrame(rows), "\n".join(verdicts) or "no dataset with both controllers"
 
 
 def _holdout_part(frame: pd.DataFrame) -> pd.DataFrame:
@@ -239,7 +241,7 @@ def _holdout(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     if not tables:
         return pd.DataFrame(), "no held-out run below the folder"
     table = pd.concat(tables, ignore_index=True)
-    return table[["dataset", *[c for c in table.columns if c != "dataset"]]], "; ".join(verdicts)
+    return table[["dataset", *[c for c in table.columns if c != "dataset"]]], "\n".join(verdicts)
 
 
 def _strategies(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
@@ -278,7 +280,7 @@ def _strategies(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                 verdicts[-1] += f"; solver time baseline / fast {c.solver_ratio:.1f}x"
     if not rows:
         return pd.DataFrame(), "no sampled draw with both strategies"
-    return pd.DataFrame(rows), "; ".join(verdicts)
+    return pd.DataFrame(rows), "\n".join(verdicts)
 
 
 def check_claims(frame: pd.DataFrame) -> list[Claim]:
