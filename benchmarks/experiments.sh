@@ -52,9 +52,10 @@ declare -A SWEEPS=(
   [holdout_fast_sample144]="setpoints --grid holdout --controller mpc,pmpc --sample 144 --out $R/holdout_fast_sample144"
   [holdout_baseline_sample144]="setpoints --grid holdout --controller mpc,pmpc --strategy baseline --sample 144 --out $R/holdout_baseline_sample144"
   # Tables III and IV: the report's headline rows, each strategy and preset (the paths half
-  # is the tables_iii_iv_paths entry, into the same folder).
+  # are the tables_iii_iv_circle and _spiral entries, into the same folder).
   [tables_iii_iv]="setpoints --task x,0.1,-1 --config rotated --horizon 20 --factor 4 --controller mpc,pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
-  [tables_iii_iv_paths]="paths --shape circle,spiral --plane xz,xy --config rotated --controller pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
+  [tables_iii_iv_circle]="paths --shape circle --plane xz --config rotated --controller pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
+  [tables_iii_iv_spiral]="paths --shape spiral --plane xy --config rotated --controller pmpc --strategy fast,baseline --preset default,report --out $R/tables_iii_iv"
   # The beta study the report's way: its PMPC formulation and solving.
   [beta_pmpc_baseline]="setpoints --controller pmpc --config rotated --horizon 20 --factor 4 --beta 0.8,1.0,1.2,1.4 --pmpc-formulation report --strategy baseline --out $R/beta_pmpc_baseline"
   # The paths (circle, spiral, figure eight in three planes), MPC and PMPC, rotated.
@@ -67,7 +68,8 @@ ORDER=(exp1_mpc_fast_default exp1_pmpc_fast_default beta_pmpc paths holdout_fast
        exp1_pmpc_baseline_replicas_f4 holdout_baseline exp1_mpc_baseline_report
        exp1_pmpc_baseline_report exp1_fast_sample160 exp1_baseline_sample160
        exp1_report_fast_sample160 exp1_report_baseline_sample160 holdout_fast_sample144
-       holdout_baseline_sample144 tables_iii_iv tables_iii_iv_paths beta_pmpc_baseline)
+       holdout_baseline_sample144 tables_iii_iv tables_iii_iv_circle tables_iii_iv_spiral
+       beta_pmpc_baseline)
 if [ "${1:-}" = "--pages" ]; then
   set --  # no sweep: the pages alone
   NAMES=()
