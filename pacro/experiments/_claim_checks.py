@@ -16,7 +16,7 @@ import pandas as pd
 
 from .grid import REPORT_SETPOINTS
 from .outcomes import outcomes
-from .rates import difference, interval_text, rate_text, ratio_of_medians
+from .rates import difference, interval_text, median_ratio, rate_text, ratio_of_medians
 
 Interval = tuple[float, float, float]
 REPORT_TABLES = {  # Table III / IV of the report: position error [m], angle [deg], solver [s]
@@ -110,6 +110,14 @@ def _fail_diff(a: pd.DataFrame, b: pd.DataFrame) -> Interval:
 
 def _err_ratio(a: pd.DataFrame, b: pd.DataFrame) -> Interval:
     return ratio_of_medians(errors(a), errors(b))
+
+
+def _paired_ratio(a: pd.DataFrame, b: pd.DataFrame) -> Interval:
+    """Median over the tasks both balanced of ``a``'s error over ``b``'s, with its interval."""
+    task = ["direction", "distance", "orientation"]
+    both = a[a["status"] == "ok"].merge(b[b["status"] == "ok"], on=task, suffixes=("_a", "_b"))
+    return median_ratio(both["position_error_m_a"].to_numpy(),
+                        both["position_error_m_b"].to_numpy())  # fmt: skip
 
 
 def _iv(value: Interval, fmt: str = ".2f") -> str:
@@ -272,6 +280,8 @@ def beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
     if "angle_barrier_active" not in part:
         part = part.assign(angle_barrier_active=math.nan)
     for (strategy, form), sub in part.groupby(["strategy", "pmpc_formulation"]):
+        if sub["beta"].nunique() < 2:  # a headline run at beta 1 alone is no beta study
+            continue
         t = summary(sub, ["beta"]).assign(strategy=strategy, formulation=form)
         share = sub.groupby("beta")["angle_barrier_active"].mean()
         t["barrier active"] = t["beta"].map(share)
@@ -291,10 +301,18 @@ def beta(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
         no_gain = bool((higher["median_error_m"] >= 0.9 * one["median_error_m"]).all()
                        and (higher["failures"] >= one["failures"]).all()) if len(higher) \
             else None  # fmt: skip
+        figures = []
+        at_one = sub[sub["beta"] == 1.0]
+        for b in sorted(x for x in s.index if x != 1.0):
+            other = sub[sub["beta"] == b]
+            figures.append(f"beta {b:g}: P(failure) minus beta 1 "
+                           f"{_iv(_fail_diff(other, at_one))}, median error / beta 1 "
+                           f"{_iv(_paired_ratio(other, at_one), '.3g')}")  # fmt: skip
         verdicts.append(f"{name} (barrier active at {binding:.1%} of the nodes at beta < 1): "
                         f"beta < 1 fails more than beta = 1: {unstable}; beta > 1 no gain "
-                        f"(error not 10 % lower, no fewer failures): {no_gain}")  # fmt: skip
-    return pd.concat(tables, ignore_index=True), "; ".join(verdicts)
+                        f"(error not 10 % lower, no fewer failures): {no_gain} "
+                        f"({'; '.join(figures)})")  # fmt: skip
+    return pd.concat(tables, ignore_index=True), "\n".join(verdicts)
 
 
 def tables_iii_iv(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
