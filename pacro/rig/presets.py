@@ -3,7 +3,8 @@
 ``lab``: the lab's WAM (``rig.md``): the pole seen by 4 markers at 120 Hz with 1 mm of noise
 and 8 ms of latency, 5e-4 rad of joint noise, the identified damping and Coulomb friction in
 the plant only, torques one step late, one step of computation delay, the EKF with the
-identified friction in its model (as the lab's observer; the planner has none). A preset keeps
+identified friction in its model (as the lab's observer; the planner has none) and tuned to
+the noise the lab expected (5e-4 rad, 1e-3 m), whatever the plant's sensors then do. A preset keeps
 the task's configuration and pendulum; every option given beside it wins.
 """
 
@@ -44,6 +45,7 @@ LAB = RigPreset("lab", (
     ("sensing", "joint_noise", 5e-4), ("plant", "friction", "identified"),
     ("disturbances", "delay_steps", 1), ("mpc", "compute_delay", 1),
     ("sensing", "estimator", "ekf"), ("sensing", "estimator_friction", "identified"),
+    ("sensing", "estimator_joint_noise", 5e-4), ("sensing", "estimator_marker_noise", 1e-3),
 ))  # fmt: skip
 
 RIG_PRESETS: dict[str, RigPreset] = {LAB.name: LAB}

@@ -40,6 +40,22 @@ def frame_angle_noise(sensing: SensingSettings, pole_length: float) -> float:
     return max(1e-4, per_axis / (spread * math.sqrt(m.markers)))
 
 
+def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole_length: float,
+                     **friction: tuple[float, ...]) -> EstimatorInputs:  # fmt: skip
+    """What the estimator is built from: the controller's model and the estimator's tuning.
+
+    The noise levels are ``estimator_joint_noise`` and ``estimator_marker_noise`` where set
+    (the rig preset sets them), else the sensors' own.
+    """
+    joint = sensing.joint_noise if sensing.estimator_joint_noise is None else \
+        sensing.estimator_joint_noise  # fmt: skip
+    marker = sensing.marker_noise if sensing.estimator_marker_noise is None else \
+        sensing.estimator_marker_noise  # fmt: skip
+    tuned = replace(sensing, marker_noise=marker)
+    return EstimatorInputs(model, dt, joint_noise=max(joint, JOINT_NOISE_FLOOR),
+                           frame_noise=frame_angle_noise(tuned, pole_length), **friction)
+
+
 class EstimatedSensing:
     """Encoders + motion capture + EKF (built once; :meth:`reset`, :meth:`measure`).
 
@@ -65,9 +81,8 @@ class EstimatedSensing:
         if sensing.estimator_friction not in (None, "none"):
             jp = friction_params(sensing.estimator_friction)
             friction = {"damping": jp.damping, "coulomb": jp.coulomb}
-        self.filter = make_estimator(sensing.resolved_estimator, EstimatorInputs(
-            model, dt, joint_noise=max(sensing.joint_noise, JOINT_NOISE_FLOOR),
-            frame_noise=frame_angle_noise(sensing, pole), **friction))  # fmt: skip
+        self.filter = make_estimator(sensing.resolved_estimator, estimator_inputs(
+            sensing, model, dt, pole, **friction))  # fmt: skip
         self._out = np.zeros(2 * nq)
         self.times: list[float] = []
 

@@ -102,12 +102,15 @@ class SensingSettings:
     pole is seen by motion capture (:mod:`pacro.rig.mocap`), whose rate (default 120 Hz)
     and latency are ``pendulum_rate_hz`` and ``pendulum_latency_s``, and an estimator runs
     (``None``: ``ekf`` with markers, else ``none``; :data:`~pacro.estimation.ESTIMATORS`).
-    ``estimator_friction`` is ``none``, ``identified`` (the lab's damping and smoothed
-    Coulomb friction) or a ``pacro identify`` file (its damping and Coulomb friction); the
-    planner never models it. ``compensate_disturbance`` subtracts what the estimator says
-    acts on the arm beside the command (the EKF: its torque disturbance minus the friction
-    it models) from every command: integral action against friction or a torque bias; the
-    lab's observer estimates no disturbance at LI = 0, so it changes nothing there. The
+    The estimator's noise levels are its own tuning (``estimator_joint_noise``,
+    ``estimator_marker_noise``; by default the sensors' as set, which only a perfect twin knows:
+    the rig preset fixes them to what the lab expected, so a plant's noise can change without
+    the filter knowing). ``estimator_friction`` is ``none``, ``identified`` (the lab's damping
+    and smoothed Coulomb friction) or a ``pacro identify`` file (its damping and Coulomb
+    friction); the planner never models it. ``compensate_disturbance`` subtracts what the
+    estimator says acts on the arm beside the command (the EKF: its torque disturbance minus the
+    friction it models) from every command: integral action against friction or a torque bias;
+    the lab's observer estimates no disturbance at LI = 0, so it changes nothing there. The
     entries below are also the run commands' ``--help``.
 
     Attributes:
@@ -126,6 +129,10 @@ class SensingSettings:
             markers, else none].
         estimator_friction: Joint friction the EKF models (the planner never does): none,
             identified or a pacro identify file [default: none].
+        estimator_joint_noise: Joint noise (std) the estimator assumes, its own tuning
+            [rad] [default: --joint-noise].
+        estimator_marker_noise: Marker noise scale the estimator assumes, its own tuning
+            [m] [default: --marker-noise].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
@@ -148,6 +155,10 @@ class SensingSettings:
     estimator: str | None = field(default=None, metadata=option(choices=estimator_choices))
     estimator_friction: str | None = field(default=None, metadata=option(
         metavar="NAME|PARAMS.json"))
+    estimator_joint_noise: float | None = field(default=None, metadata=option(
+        low=0))  # [rad]
+    estimator_marker_noise: float | None = field(default=None, metadata=option(
+        low=0))  # [m]
     compensate_disturbance: bool = field(default=True, metadata=option(
         flag="compensation/no-compensation"))
 
@@ -156,6 +167,9 @@ class SensingSettings:
             raise UnknownNameError("estimator", self.estimator, estimator_choices())
         check_friction_name(self.estimator_friction, "estimator friction")
         _finite("marker_noise", self.marker_noise, 0.0)
+        for name in ("estimator_joint_noise", "estimator_marker_noise"):
+            if getattr(self, name) is not None:
+                _finite(name, getattr(self, name), 0.0)
         if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
             raise ParameterError("marker_dropout", self.marker_dropout, "in [0, 1)")
         if self.markers is not None:
@@ -176,7 +190,8 @@ class SensingSettings:
     @property
     def exact(self) -> bool:
         """The controller sees MuJoCo's state (how an estimator would be used does not count)."""
-        return replace(self, seed=0, estimator_friction=None,
+        return replace(self, seed=0, estimator_friction=None, estimator_joint_noise=None,
+                       estimator_marker_noise=None,
                        compensate_disturbance=True) == SensingSettings()  # fmt: skip
 
     @property
