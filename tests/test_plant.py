@@ -104,7 +104,8 @@ def test_sensing_noise_is_seeded_quantised_and_pendulum_measurement_is_held_and_
     _, q = _sim(sensing=SensingSettings(encoder_resolution=1e-3))
     read = np.array(q.seen)[:, :4]
     assert np.allclose(read / 1e-3, np.round(read / 1e-3), atol=1e-9)
-    _, slow = _sim(sensing=SensingSettings(pendulum_rate_hz=100.0, pendulum_latency_s=0.004))
+    _, slow = _sim(sensing=SensingSettings(pendulum_rate_hz=100.0, pendulum_latency_s=0.004,
+                                           estimator="none"))  # the raw, held reading
     seen = np.array(slow.seen)[:, 4:6]
     assert np.array_equal(seen[0], seen[4]) and np.array_equal(seen[5], seen[9])  # 5-step hold
     true = np.array(exact.seen)[:, 4:6]
@@ -160,3 +161,17 @@ def test_the_noise_seed_draws_the_noise_and_only_the_noise():
     assert not np.array_equal(noisy, exact)
     np.testing.assert_array_equal(tau(SensingSettings(joint_noise=1e-5, seed=9)), noisy)
     assert not np.array_equal(tau(SensingSettings(joint_noise=1e-5, seed=10)), noisy)
+
+
+def test_a_late_or_slow_pendulum_reading_gets_the_ekf_and_balances():
+    from pacro.control import RunConfig, SetpointTask, run
+
+    assert SensingSettings().resolved_estimator == "none"
+    assert SensingSettings(pendulum_rate_hz=120.0).resolved_estimator == "ekf"
+    assert SensingSettings(pendulum_latency_s=0.008).resolved_estimator == "ekf"
+    assert SensingSettings(pendulum_rate_hz=120.0, estimator="none").resolved_estimator == "none"
+    # The held, late reading alone falls within 3 s (measured: 0.18 m at the fall); the filter
+    # predicting between frames balances at the report's window.
+    r = run(SetpointTask("x", 0.1, -1), RunConfig(sensing=SensingSettings(
+        pendulum_rate_hz=120.0, pendulum_latency_s=0.008), duration=3.0))  # fmt: skip
+    assert not r.fell and r.metrics.position_error_m < 2e-3

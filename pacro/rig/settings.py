@@ -97,11 +97,12 @@ class PlantSettings:
 class SensingSettings:
     """What the controller sees instead of MuJoCo's state (defaults: the exact state).
 
-    Without ``markers`` the hinge angles are read directly, held at ``pendulum_rate_hz``
-    (``None``: every step; velocities are then differences of samples). With markers the
-    pole is seen by motion capture (:mod:`pacro.rig.mocap`), whose rate (default 120 Hz)
-    and latency are ``pendulum_rate_hz`` and ``pendulum_latency_s``, and an estimator runs
-    (``None``: ``ekf`` with markers, else ``none``; :data:`~pacro.estimation.ESTIMATORS`).
+    Without an estimator the hinge angles are read directly, held at ``pendulum_rate_hz``
+    (``None``: every step; velocities are then differences of samples). With one the pole is
+    seen by motion capture (:mod:`pacro.rig.mocap`; ``markers``, default 4), whose rate
+    (default 120 Hz) and latency are ``pendulum_rate_hz`` and ``pendulum_latency_s``
+    (``estimator`` ``None``: ``ekf`` with markers or a late or slow pendulum reading, else
+    ``none``; :data:`~pacro.estimation.ESTIMATORS`).
     The estimator's noise levels are its own tuning (``estimator_joint_noise``,
     ``estimator_marker_noise``; by default the sensors' as set, which only a perfect twin knows:
     the rig preset fixes them to what the lab expected, so a plant's noise can change without
@@ -126,7 +127,7 @@ class SensingSettings:
         marker_noise_law: A random direction x U[0, S] (the lab's), or S per axis.
         marker_dropout: Probability a marker is missing from a frame.
         estimator: State estimator: ekf, luenberger (the lab's) or none [default: ekf with
-            markers, else none].
+            markers or a late or slow pendulum measurement, else none].
         estimator_friction: Joint friction the EKF models (the planner never does): none,
             identified or a pacro identify file [default: none].
         estimator_joint_noise: Joint noise (std) the estimator assumes, its own tuning
@@ -196,10 +197,13 @@ class SensingSettings:
 
     @property
     def resolved_estimator(self) -> str:
-        """The estimator that runs: ``ekf`` whenever the pendulum comes from markers."""
+        """The estimator that runs: ``ekf`` for markers or a late or slow pendulum reading."""
         if self.estimator is not None:
             return self.estimator
-        return "ekf" if self.markers is not None else "none"
+        # Markers, or a pendulum seen late or slowly: held samples alone make a late,
+        # stepped velocity that PMPC falls on; the filter predicts between them.
+        degraded = self.pendulum_rate_hz is not None or self.pendulum_latency_s > 0
+        return "ekf" if self.markers is not None or degraded else "none"
 
     def mocap(self) -> MocapSettings:
         """The motion-capture settings (markers given)."""
