@@ -55,8 +55,11 @@ def rel(path: Path) -> str:
 def sim_commands(params: Path) -> dict[tuple[str, str], str]:
     # --friction: the identified armature also in the planner's model (the lab's planner had
     # it too; with it in the plant only PMPC falls within 2 s of the hold); the planner
-    # models no damping or Coulomb friction, the plant all of it.
-    common = f"--config lab --rig lab {PENDULUM} --friction {rel(params)}"
+    # models no damping or Coulomb friction. --plant-friction: the plant gets the file's
+    # damping and Coulomb friction too (without it the rig preset's own identified friction
+    # wins in the plant, as in this page's versions before issue 33).
+    common = (f"--config lab --rig lab {PENDULUM} --friction {rel(params)} "
+              f"--plant-friction {rel(params)}")
     cmds = {}
     for ctl in CONTROLLERS:
         cmds["hold", ctl] = (f"pacro run-setpoint --distance 0 --duration 40 {common} "
@@ -70,15 +73,32 @@ def sim_commands(params: Path) -> dict[tuple[str, str], str]:
 
 
 def run_sim(cmd: str, folder: Path) -> dict:
-    if not (folder / "summary.json").is_file():
+    made_by = folder / "command.txt"  # a folder is reused only for the command that made it
+    fresh = (folder / "summary.json").is_file() and made_by.is_file() and \
+        made_by.read_text() == cmd  # fmt: skip
+    if not fresh:
         args = shlex.split(cmd) + ["--out", str(folder), "--no-plots"]
         done = subprocess.run(args, cwd=ROOT, stdout=subprocess.DEVNULL)
         if done.returncode not in (0, 1):  # 1: the run fell, its data are saved
             raise RuntimeError(f"{cmd}: exit {done.returncode}")
+        made_by.write_text(cmd)
     summary = json.loads((folder / "summary.json").read_text())
     with np.load(folder / "run.npz") as data:
         arrays = {k: data[k] for k in ("t", "tau", "tip", "tip_target", "angle_deg")}
     return {"summary": summary, **arrays}
+
+
+def friction_text(sims: dict) -> str:
+    """Which friction each simulated plant and planner had, read from the runs' summaries."""
+    seen: dict[tuple, list[str]] = {}
+    for (task, ctl), s in sorted(sims.items()):
+        st = s["summary"]["settings"]
+        key = (st["plant"]["friction"] or st["model"]["friction"] or "none",
+               st["model"]["friction"] or "none")
+        seen.setdefault(key, []).append(f"{task} {ctl}")
+    parts = [f"plant friction `{p}`, planner's model `{m}`: {', '.join(runs)}"
+             for (p, m), runs in seen.items()]
+    return "As the runs' summaries record it: " + "; ".join(parts) + "."
 
 
 def per_sample_rate(t: np.ndarray, tau: np.ndarray) -> list[float]:
@@ -294,10 +314,11 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         f"{hold.run_angle_error_deg:.2f} deg).", "",
         "## Real beside simulated", "",
         "Simulated under `--rig lab` with the rig's pendulum (hinges to tip 0.4675 m, 0.103 kg) "
-        "and `params.json` (`--friction`: damping, Coulomb friction and armature in the plant, "
-        "the armature also in the planner's model, which cannot take friction), from each "
-        "log's first sample. The tip error is over each run's window: the real hold's whole "
-        "log, the real tracking while the reference plays, a simulated hold's last 0.6 s (as "
+        "and `params.json` (`--friction` and `--plant-friction`: damping, Coulomb friction and "
+        "armature in the plant, the armature also in the planner's model, which cannot take "
+        "friction), from each log's first sample. " + friction_text(sims) + " The tip error "
+        "is over each run's window: the real hold's whole log, the real tracking while the "
+        "reference plays, a simulated hold's last 0.6 s (as "
         "every setpoint) and a simulated tracking's whole run. Torque rates: per logged sample "
         "(about 8 ms) for the real runs, every 8 ms for the simulated ones. The last row of "
         "each table runs the LQR again with 1 cm of marker noise, the error the lab expected "
