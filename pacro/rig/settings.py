@@ -131,9 +131,9 @@ class SensingSettings:
         estimator_friction: Joint friction the EKF models (the planner never does): none,
             identified or a pacro identify file [default: none].
         estimator_joint_noise: Joint noise (std) the estimator assumes, its own tuning
-            [rad] [default: --joint-noise].
+            (default: --joint-noise) [rad].
         estimator_marker_noise: Marker noise scale the estimator assumes, its own tuning
-            [m] [default: --marker-noise].
+            (default: --marker-noise) [m].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
