@@ -32,7 +32,7 @@ from ._claim_checks import report_setpoints as _report_setpoints
 from ._claim_checks import tables_iii_iv as _tables_iii_iv
 from ._claim_checks import whole as _whole
 from ._claims_page import claims_markdown
-from .compare import compare_frames
+from .compare import compare_frames, summary_table
 from .outcomes import outcomes
 from .rates import interval_text, median_ratio, paired_difference, rate_text
 from .store import ResultStore
@@ -260,18 +260,8 @@ def _strategies(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                 c = compare_frames(fast, base, "fast", "baseline")
                 name = (f"{grid}, {preset} preset, sampled {n} of {total} per controller, "
                         f"seed {seed}")
+                rows.append(summary_table(c).assign(dataset=name))
                 for r in c.summary.itertuples():
-                    rows.append({"dataset": name, "controller": r.controller,
-                                 "paired runs": r.runs,
-                                 "P(fall) fast": rate_text(r.falls_a, r.runs),
-                                 "P(fall) baseline": rate_text(r.falls_b, r.runs),
-                                 "P(fall) fast - baseline": interval_text(r.falls_difference),
-                                 "P(crash) fast": rate_text(r.crashes_a, r.runs),
-                                 "P(crash) baseline": rate_text(r.crashes_b, r.runs),
-                                 "P(crash) fast - baseline": interval_text(r.crashes_difference),
-                                 "both balanced": r.balanced_both,
-                                 "median error fast / baseline": interval_text(r.error_ratio,
-                                                                               ".3g")})
                     verdicts.append(
                         f"{name}, {r.controller} ({r.runs} paired runs): P(fall) fast minus "
                         f"baseline {interval_text(r.falls_difference)} ({r.falls_a} vs "
@@ -280,7 +270,8 @@ def _strategies(frame: pd.DataFrame) -> tuple[pd.DataFrame, str]:
                 verdicts[-1] += f"; solver time baseline / fast {c.solver_ratio:.1f}x"
     if not rows:
         return pd.DataFrame(), "no sampled draw with both strategies"
-    return pd.DataFrame(rows), "\n".join(verdicts)
+    table = pd.concat(rows, ignore_index=True)
+    return table[["dataset", *[c for c in table.columns if c != "dataset"]]], "\n".join(verdicts)
 
 
 def check_claims(frame: pd.DataFrame) -> list[Claim]:

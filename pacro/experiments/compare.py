@@ -146,18 +146,26 @@ def _controller_row(controller: str, m: pd.DataFrame) -> dict:
     return row
 
 
-def summary_markdown(c: Comparison) -> str:
-    """The per-controller table: rates, their paired difference, the paired error ratio."""
+def summary_table(c: Comparison) -> pd.DataFrame:
+    """The per-controller table as text: rates, their paired difference, the error ratio."""
     a, b = c.name_a, c.name_b
-    lines = [f"| controller | paired runs | P(fall) {a} | P(fall) {b} | P(fall) {a} - {b} | "
-             f"P(crash) {a} | P(crash) {b} | P(crash) {a} - {b} | both balanced | median "
-             f"error {a} / {b} |", "|---|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
-    for r in c.summary.itertuples():
-        lines.append(f"| {r.controller} | {r.runs} | {rate_text(r.falls_a, r.runs)} | "
-                     f"{rate_text(r.falls_b, r.runs)} | {interval_text(r.falls_difference)} | "
-                     f"{rate_text(r.crashes_a, r.runs)} | {rate_text(r.crashes_b, r.runs)} | "
-                     f"{interval_text(r.crashes_difference)} | {r.balanced_both} | "
-                     f"{interval_text(r.error_ratio, '.3g')} |")  # fmt: skip
+    return pd.DataFrame([{
+        "controller": r.controller, "paired runs": r.runs,
+        f"P(fall) {a}": rate_text(r.falls_a, r.runs), f"P(fall) {b}": rate_text(r.falls_b, r.runs),
+        f"P(fall) {a} - {b}": interval_text(r.falls_difference),
+        f"P(crash) {a}": rate_text(r.crashes_a, r.runs),
+        f"P(crash) {b}": rate_text(r.crashes_b, r.runs),
+        f"P(crash) {a} - {b}": interval_text(r.crashes_difference),
+        "both balanced": r.balanced_both,
+        f"median error {a} / {b}": interval_text(r.error_ratio, ".3g"),
+    } for r in c.summary.itertuples()])  # fmt: skip
+
+
+def summary_markdown(c: Comparison) -> str:
+    """The per-controller table as Markdown (:func:`summary_table`)."""
+    t = summary_table(c)
+    lines = ["| " + " | ".join(t.columns) + " |", "|" + "---|" * len(t.columns)]
+    lines += ["| " + " | ".join(str(v) for v in row) + " |" for row in t.itertuples(index=False)]
     return "\n".join(lines)
 
 
