@@ -22,6 +22,8 @@ PLANT_ONLY = {
     "joint noise": lambda c: replace(c, sensing=replace(c.sensing, joint_noise=2e-3)),
     "marker noise": lambda c: replace(c, sensing=replace(c.sensing, marker_noise=5e-3)),
     "noise seed": lambda c: replace(c, sensing=replace(c.sensing, seed=7)),
+    "plant seed": lambda c: replace(c, plant=replace(c.plant, sample_seed=11)),
+    "no uncertainty": lambda c: replace(c, plant=replace(c.plant, uncertainty="none")),
 }
 
 
@@ -71,6 +73,8 @@ def test_the_plant_does_change(nominal):
     p = prepare(SetpointTask("x", 0.1, -1), PLANT_ONLY["armature"](BASE))
     q = prepare(SetpointTask("x", 0.1, -1), BASE)
     assert not np.array_equal(p.mj_model.dof_armature, q.mj_model.dof_armature)
+    r = prepare(SetpointTask("x", 0.1, -1), PLANT_ONLY["plant seed"](BASE))
+    assert not np.array_equal(r.mj_model.dof_damping, q.mj_model.dof_damping)
 
 
 def test_the_estimators_tuning_is_its_own_under_the_rig():

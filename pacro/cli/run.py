@@ -16,18 +16,17 @@ from ._run_options import RunCommand, run_extras, settings_params
 
 
 class _DelayType(click.ParamType):
-    name = "STEPS|measured"
+    name = "STEPS|measured|drawn"
 
     def convert(self, value, param, ctx):  # noqa: D102
-        if value == "measured" or (isinstance(value, int) and value >= 0):
-            return value
+        from ..control.delays import parse_compute_delay
+        from ..exceptions import ParameterError
+
         try:
-            steps = int(value)
-        except (TypeError, ValueError):
-            steps = -1
-        if steps < 0:
-            self.fail(f"{value!r}: give steps >= 0 or 'measured'", param, ctx)
-        return steps
+            choice = parse_compute_delay(value)
+        except ParameterError:
+            self.fail(f"{value!r}: give steps >= 0, 'measured' or 'drawn'", param, ctx)
+        return value if choice.measured else choice.steps
 
 
 _DELAY = _DelayType()
@@ -63,8 +62,9 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                           "report (only the clipped barrier at beta x the plan's tilt)."),
         click.option("--compute-delay", type=_DELAY, default="0", show_default=True,
                      help="Steps (2 ms) from the state a solve starts from to when its torques "
-                          "act, or 'measured' (each solve's own time); meanwhile the previous "
-                          "solution acts (at most (H - 1) x f)."),
+                          "act; 'measured': each solve's own wall time; 'drawn': a seeded draw "
+                          "from the committed measured solve times (replayable; the rig's). "
+                          "Meanwhile the previous solution acts (at most (H - 1) x f)."),
         click.option("--rig", type=RegistryChoice(names_of("rig", "RIG_PRESETS")), default=None,
                      help="A real setup's sensing, friction and delays (lab: the lab's WAM); "
                           "options given beside it win."),
@@ -128,6 +128,7 @@ def _given(ctx: click.Context) -> set[str]:
 def _request(o: dict[str, Any], settings=None):
     """The RunConfig the options ask for (on top of a file's settings, if given)."""
     from ..control import MpcSettings, RunConfig
+    from ..control.delays import delay_fields
 
     base = {} if settings is None else {
         "configuration": settings.configuration, "preset": settings.preset,
@@ -137,9 +138,7 @@ def _request(o: dict[str, Any], settings=None):
     mpc = MpcSettings(horizon=o["horizon"], factor=o["factor"], strategy=o["strategy"],
                       max_iterations=o["max_iterations"], deadline_budget=o["deadline_budget"],
                       angle_beta=o["beta"], pmpc_formulation=o["pmpc_formulation"],
-                      compute_delay=0 if o["compute_delay"] == "measured"
-                      else int(o["compute_delay"]),
-                      measured_delay=o["compute_delay"] == "measured")
+                      **delay_fields(o["compute_delay"]))
     return RunConfig(**{"configuration": o["configuration"], "preset": o["preset"],
                         "duration": o["duration"], "fall_angle_deg": o["fall_angle"],
                         "initial_q": o.get("initial_q"), **run_extras(o), **base},
@@ -188,12 +187,15 @@ def _from_file(task, o: dict[str, Any], given: set[str], task_params: set[str]):
 
 def _preset_options(name: str) -> dict[str, Any]:
     """A rig preset's overrides as the values of the options that set those fields."""
+    from ..control.delays import preset_delay
     from ..rig import get_preset
     from ._run_options import option_fields
 
     option_of = {field: opt for opt, field in option_fields().items()}
-    option_of[("mpc", "compute_delay")] = "compute_delay"
-    return {option_of[(group, name)]: value for group, name, value in get_preset(name).overrides}
+    out = {option_of[(group, field)]: value for group, field, value in
+           get_preset(name).overrides if group != "mpc"}  # fmt: skip
+    delay = preset_delay(get_preset(name).overrides)
+    return out if delay is None else {**out, "compute_delay": delay}
 
 
 def _execute(task, **o: Any) -> None:

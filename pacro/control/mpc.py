@@ -13,6 +13,7 @@ import pinocchio as pin
 from ..exceptions import ParameterError
 from ..tasks.trajectories import Trajectory
 from .controller import SolveStats
+from .delays import DRAWN, DelayDraws, steps_of
 from .problem import N_ARM, ProblemFactory
 from .settings import ControllerSettings
 
@@ -113,6 +114,10 @@ class MpcController:
         if self._measured:
             self._delay = max(1, self._delay)  # the first forecast's expectation
         self._delay0 = self._delay
+        # A drawn delay: each solve acts after a time drawn from the measured distribution
+        # (replayable), not after its own wall time.
+        self._draws = DelayDraws(settings.delay_distribution, settings.delay_seed) if (
+            self._measured and settings.delay_source == DRAWN) else None
         if self._delay:
             nx, ndx = factory.state.nx, factory.state.ndx
             top = self._max_delay if self._measured else self._delay
@@ -205,6 +210,8 @@ class MpcController:
         self._u[:] = self.factory.u_ref[:N_ARM]
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,
                     False)  # fmt: skip
+        if self._draws is not None:
+            self._draws.reset()
         if self._delay:
             self._delay = self._delay0
             self._pending.clear()
@@ -227,8 +234,8 @@ class MpcController:
             self._policies[slot].load(self.solver, x_act, f)
             elapsed = time.perf_counter() - start
             if self._measured:  # it acts once computed, on the step its plan starts from
-                late = min(self._max_delay,
-                           max(self._delay, math.ceil(elapsed / self.settings.sim_dt)))
+                took = elapsed if self._draws is None else self._draws.draw()
+                late = steps_of(took, self.settings.sim_dt, self._delay, self._max_delay)
                 self._pending.append((slot, s + late, s + self._delay))
                 self._delay = min(late, self._max_delay)  # the next forecast's expectation
             else:

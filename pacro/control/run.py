@@ -29,6 +29,7 @@ from ..models import (
 )
 from ..models.options import marker_fractions
 from ..rig import Disturbances, PlantSettings, SensingSettings
+from ..rig.uncertainty import perturb_plant
 from ..runs.metrics import (
     Metrics,
     barrier_share,
@@ -121,6 +122,7 @@ class RunResult:
         reason: Why the run stopped early ("" if it completed).
         wall_time_s: Wall time of the whole run [s].
         torque_limits: Arm torque limits of the model [N m].
+        solve_times_s: Each online solve's wall time [s] (empty for the LQR).
     """
 
     task: Task
@@ -133,6 +135,7 @@ class RunResult:
     reason: str
     wall_time_s: float
     torque_limits: tuple[float, ...] = ()
+    solve_times_s: tuple[float, ...] = ()
 
     @property
     def passed(self) -> bool:
@@ -236,10 +239,13 @@ def resolve_run(task: Task, config: RunConfig | None = None, sim_dt: float | Non
         request = replace(request, sim_dt=sim_dt)
     r = resolve(request, config.controller, task.kind, config.weights, config.preplan,
                 config.preplan_weights)  # fmt: skip
+    mpc = r.mpc
+    if mpc.delay_distribution:  # the draws follow the run's seed, as the noise does
+        mpc = replace(mpc, delay_seed=config.sensing.seed)
     return RunSettings(config.configuration, config.preset, config.controller, r.strategy,
                        r.task_kind, config.duration, config.fall_angle_deg, config.model,
-                       config.plant, config.sensing, config.disturbances, r.mpc, r.preplan,
-                       r.preplan_problem, config.initial_q)  # fmt: skip
+                       resolved_plant(config), config.sensing, config.disturbances, mpc,
+                       r.preplan, r.preplan_problem, config.initial_q)  # fmt: skip
 
 
 def arm_reach(pin_model) -> tuple[np.ndarray, float]:
@@ -324,12 +330,23 @@ def build_models(config: RunConfig | RunSettings, **model_overrides: object
     """
     conf = get_configuration(config.configuration)
     params = config.model.apply(preset_params(config.preset, conf.mount, **model_overrides))
-    plant_params = params if config.plant.same_model else config.plant.apply(params)
+    plant = resolved_plant(config)
+    plant_params = params if plant.same_model else plant.apply(params)
     if config.sensing.resolved_estimator != "none":
         # The capture system's markers as sites of the plant's model.
         plant_params = replace(plant_params,
                                markers=marker_fractions(config.sensing.mocap().markers))
-    return params, plant_params, load_pinocchio(params), load_mujoco(plant_params)
+    mj_model = load_mujoco(plant_params)
+    if plant.sample is not None:  # what the model files have no field for
+        perturb_plant(mj_model, plant.sample)
+    return params, plant_params, load_pinocchio(params), mj_model
+
+
+def resolved_plant(config: RunConfig | RunSettings) -> PlantSettings:
+    """The run's plant with its arm drawn (:meth:`~pacro.rig.PlantSettings.resolved`)."""
+    markers = config.sensing.mocap().markers if config.sensing.resolved_estimator != "none" \
+        else 0  # fmt: skip
+    return config.plant.resolved(config.sensing.seed, markers)
 
 
 def prepare(task: Task, config: RunConfig | RunSettings | None = None,
@@ -422,7 +439,7 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
                                           record.estimator_times, p.pin_model))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
                      record.fell, record.reason, time.perf_counter() - start,
-                     tuple(p.params.torque_limits))  # fmt: skip
+                     tuple(p.params.torque_limits), tuple(controller.stats.times))  # fmt: skip
 
 
 def format_summary(result: RunResult) -> str:
@@ -435,6 +452,7 @@ def format_summary(result: RunResult) -> str:
             f"{k}={v}" for k, v in summary["task_settings"].items())),
         ("controller", f"{st.controller} ({st.strategy}), H={st.mpc.horizon}, "
                        f"f={st.mpc.factor}, config={st.configuration}, preset={st.preset}"),
+        *([("plant", st.plant.sample.text())] if st.plant.sample is not None else []),
         (f"position error ({window})", f"{m.position_error_m:.4g} m"),
         (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"
          + ("" if math.isnan(m.plan_angle_deg) else f" (plan: {m.plan_angle_deg:.4g} deg)")),

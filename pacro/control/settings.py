@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from .._numbers import is_finite
 from ..exceptions import ParameterError, UnknownNameError
 from .budget import SolveCost
+from .delays import DELAY_SOURCES
 from .problem import ProblemSettings
 
 STRATEGIES: tuple[str, ...] = ("fast", "baseline")
@@ -85,8 +86,11 @@ class MpcSettings:
         pmpc_formulation: PMPC's tilt costs, one of :data:`PMPC_FORMULATIONS`.
         compute_delay: Simulation steps between the state a solve starts from and the instant
             its torques act (the solve's own time on the rig; 0: none; at most (H - 1) f).
-        measured_delay: The delay is each solve's own wall time, rounded up to steps (not
-            deterministic); ``compute_delay`` is the first solve's expectation.
+        measured_delay: The delay is each solve's time, rounded up to steps;
+            ``compute_delay`` is the first solve's expectation.
+        delay_source: Where a measured delay comes from: ``wall`` (the solve's own wall
+            time, not deterministic) or ``drawn`` (a seeded draw from the committed
+            distribution of measured solve times, :mod:`pacro.control.delays`).
         problem: Problem formulation (``None``: the strategy's; an explicit one brings its own
             weights unless the run gives weights too).
         threads: Threads Crocoddyl evaluates the nodes with (``None``: one per core this
@@ -117,8 +121,11 @@ class MpcSettings:
     threads: int | None = None
     compute_delay: int = 0
     measured_delay: bool = False
+    delay_source: str = "wall"
 
     def __post_init__(self) -> None:
+        if self.delay_source not in DELAY_SOURCES:
+            raise UnknownNameError("delay source", self.delay_source, DELAY_SOURCES)
         if self.strategy not in STRATEGIES:
             raise UnknownNameError("strategy", self.strategy, STRATEGIES)
         if self.pmpc_formulation not in PMPC_FORMULATIONS:
@@ -229,8 +236,12 @@ class ControllerSettings:
             ``"pacro"``).
         compute_delay: Steps from the state a solve starts from to the instant its torques
             act; meanwhile the previous solution's torques and gains act.
-        measured_delay: Each solve's own wall time, rounded up, is its delay (the previous
-            one's is the next forecast's; ``compute_delay`` the first's).
+        measured_delay: Each solve's time, rounded up, is its delay (the previous one's is
+            the next forecast's; ``compute_delay`` the first's).
+        delay_source: ``wall`` (the solve's own wall time) or ``drawn``.
+        delay_distribution: The committed distribution drawn from (``controller/kind``;
+            ``""``: none).
+        delay_seed: Seed of the draws (the run's noise seed).
     """
 
     horizon: int
@@ -246,9 +257,16 @@ class ControllerSettings:
     pmpc_formulation: str = "pacro"
     compute_delay: int = 0
     measured_delay: bool = False
+    delay_source: str = "wall"
+    delay_distribution: str = ""
+    delay_seed: int = 0
 
     def __post_init__(self) -> None:
         _positive_int("horizon", self.horizon)
+        if self.delay_source not in DELAY_SOURCES:
+            raise UnknownNameError("delay source", self.delay_source, DELAY_SOURCES)
+        if not (isinstance(self.delay_seed, int) and self.delay_seed >= 0):
+            raise ParameterError("delay_seed", self.delay_seed, "an integer >= 0")
         if self.pmpc_formulation not in PMPC_FORMULATIONS:
             raise UnknownNameError("PMPC formulation", self.pmpc_formulation, PMPC_FORMULATIONS)
         _positive_int("factor", self.factor)

@@ -18,6 +18,7 @@ from typing import Protocol
 
 from ..exceptions import UnknownNameError
 from .controllers import uses_plan
+from .delays import DRAWN, distribution_key
 from .preplan import PreplanSettings
 from .problem import CostWeights, ProblemSettings
 from .settings import (
@@ -184,6 +185,9 @@ class _Common:
             pmpc_formulation=formulation,
             compute_delay=request.compute_delay,
             measured_delay=request.measured_delay,
+            delay_source=request.delay_source,
+            delay_distribution=distribution_key(controller, task_kind)
+            if request.measured_delay and request.delay_source == DRAWN else "",
         )
         plan = plan_problem = None
         if uses_plan(controller):  # LQR runs along the plan PMPC would follow

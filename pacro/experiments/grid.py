@@ -25,6 +25,7 @@ from ..control import (
     SpiralTask,
     Task,
 )
+from ..control.delays import delay_fields
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import CONFIGURATIONS, PRESETS, REPORT_CONFIGURATIONS
 from ..rig import build_groups, run_settings
@@ -156,7 +157,8 @@ class RunSpec:
         marker_noise: Marker noise scale [m].
         estimator: ``ekf``, ``luenberger``, ``none`` (``None``: ``ekf`` with markers).
         estimator_friction: Joint friction the EKF models (``None``: none).
-        compute_delay: Steps from a solve's start state to when its torques act.
+        compute_delay: Steps from a solve's start state to when its torques act, or
+            ``measured`` or ``drawn`` (:mod:`pacro.control.delays`).
         push_impulse: One push on the tip at ``push_time`` [N s] (0: none).
         push_axis: Its world direction.
         push_time: When [s].
@@ -197,7 +199,7 @@ class RunSpec:
     marker_noise: float = 0.0  # [m]
     estimator: str | None = None
     estimator_friction: str | None = None
-    compute_delay: int = 0
+    compute_delay: int | str = 0
     push_impulse: float = 0.0  # [N s]
     push_axis: str = "x"
     push_time: float = 1.0  # [s]
@@ -280,7 +282,7 @@ class RunSpec:
         return MpcSettings(horizon=self.horizon, factor=self.factor, strategy=self.strategy,
                            angle_beta=self.beta,
                            pmpc_formulation=self.pmpc_formulation,
-                           compute_delay=self.compute_delay)  # fmt: skip
+                           **delay_fields(self.compute_delay))  # fmt: skip
 
     def run_config(self) -> RunConfig:
         """The run settings, exactly as ``pacro run-*`` builds them from the same options.

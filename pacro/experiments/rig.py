@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import fields
 
+from ..control.delays import preset_delay
 from ..models import REPORT_CONFIGURATIONS
 from ..rig import get_preset, run_settings
 from .grid import REPORT_SETPOINTS, RunSpec, _unique
@@ -25,10 +26,13 @@ def rig_fields(name: str = "lab") -> dict[str, object]:
     own = {f.name for f in fields(RunSpec)}
     out: dict[str, object] = {}
     extra = []
+    delay = preset_delay(get_preset(name).overrides)
+    if delay is not None:
+        out["compute_delay"] = delay
     for group, field, value in get_preset(name).overrides:
-        if (group, field) == ("mpc", "compute_delay"):
-            out["compute_delay"] = value
-        elif setting[(group, field)].spec in own:
+        if group == "mpc":
+            continue
+        if setting[(group, field)].spec in own:
             out[setting[(group, field)].spec] = value
         else:  # a setting without a field of its own, by its option name
             extra.append((setting[(group, field)].option, value))

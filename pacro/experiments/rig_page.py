@@ -51,7 +51,7 @@ def derive(frame: pd.DataFrame) -> pd.DataFrame:
     frame = frame.assign(name=frame.apply(_task_name, axis=1))
     frame["preset_latency"] = np.isclose(frame["pendulum_latency_s"].astype(float),
                                          float(base["pendulum_latency_s"]))  # fmt: skip
-    frame["preset_delay"] = frame["compute_delay"].astype(int) == int(base["compute_delay"])
+    frame["preset_delay"] = frame["compute_delay"].astype(str) == str(base["compute_delay"])
     frame["max_torque_rate"] = frame[_JOINTS].astype(float).max(axis=1)
     return frame
 
@@ -236,7 +236,7 @@ def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
         out += [f"### {name}", "", _pivot("latency", values, controllers, column), ""]
     head = frame[(frame["name"] == "headline") & frame["preset_latency"]]
     if not head.empty:
-        values = [(f"{d} steps", head[head["compute_delay"].astype(int) == d])
+        values = [(f"{d} steps", head[head["compute_delay"].astype(str) == str(d)])
                   for d in RIG_COMPUTE_DELAYS]  # fmt: skip
         out += ["## Computation delay (headline, 8 ms latency)", "",
                 _pivot("delay", values, controllers), ""]

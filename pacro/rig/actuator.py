@@ -8,10 +8,10 @@ from .settings import PlantSettings
 
 
 class Actuator:
-    """Commanded -> applied torques: delay, then scale and bias (built once)."""
+    """Commanded -> applied torques: delay, then scale and bias (per joint; built once)."""
 
     def __init__(self, plant: PlantSettings, delay_steps: int, nu: int) -> None:
-        self.scale, self.bias = plant.torque_scale, plant.torque_bias
+        self.scale, self.bias = plant.torque_scale, np.array(plant.torque_offsets[:nu])
         self.exact = plant.exact_actuation
         self.delay = delay_steps
         self._queue = np.zeros((delay_steps + 1, nu))  # ring buffer of the last commands

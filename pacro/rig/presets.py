@@ -1,10 +1,14 @@
 """Named rig presets: what a real setup gives the controller, as settings overrides.
 
 ``lab``: the lab's WAM (``rig.md``): the pole seen by 4 markers at 120 Hz with 1 mm of noise
-and 8 ms of latency, 5e-4 rad of joint noise, the identified damping and Coulomb friction in
-the plant only, torques one step late, one step of computation delay, the EKF with the
-identified friction in its model (as the lab's observer; the planner has none) and tuned to
-the noise the lab expected (5e-4 rad, 1e-3 m), whatever the plant's sensors then do. A preset keeps
+and 8 ms of latency, 5e-4 rad of joint noise, a plant drawn per seed from what is known of
+the real arm (``--plant-uncertainty lab``: its identified damping, Coulomb friction, armature
+and offsets within their 95 % intervals, stated ranges for the rest; the controller never
+sees it), torques one step late, each solve's computation delay drawn from the measured solve
+times (``--compute-delay drawn``: replayable), the EKF with the lab's
+published friction in its model (its own knowledge: another identification than the plant's;
+the planner has none) and tuned to the noise the lab expected (5e-4 rad, 1e-3 m), whatever
+the plant's sensors then do. A preset keeps
 the task's configuration and pendulum; every option given beside it wins.
 """
 
@@ -42,8 +46,9 @@ class RigPreset:
 LAB = RigPreset("lab", (
     ("sensing", "markers", 4), ("sensing", "pendulum_rate_hz", 120.0),
     ("sensing", "marker_noise", 1e-3), ("sensing", "pendulum_latency_s", 0.008),
-    ("sensing", "joint_noise", 5e-4), ("plant", "friction", "identified"),
-    ("disturbances", "delay_steps", 1), ("mpc", "compute_delay", 1),
+    ("sensing", "joint_noise", 5e-4), ("plant", "uncertainty", "lab"),
+    ("disturbances", "delay_steps", 1), ("mpc", "measured_delay", True),
+    ("mpc", "delay_source", "drawn"),
     ("sensing", "estimator", "ekf"), ("sensing", "estimator_friction", "identified"),
     ("sensing", "estimator_joint_noise", 5e-4), ("sensing", "estimator_marker_noise", 1e-3),
 ))  # fmt: skip

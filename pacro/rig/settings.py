@@ -16,6 +16,13 @@ from ..exceptions import ParameterError, UnknownNameError
 from ..models import ModelOptions, WamParams
 from ..models.options import check_friction_name
 from .mocap import NOISE_LAWS, MocapSettings
+from .uncertainty import (
+    NO_UNCERTAINTY,
+    PlantSample,
+    check_uncertainty_name,
+    get_uncertainty,
+    uncertainty_choices,
+)
 
 NO_ESTIMATOR = "none"
 """The estimator choice that reads the state without one."""
@@ -39,8 +46,13 @@ class PlantSettings:
     """How the simulated robot differs from the planner's model (``None``: the same).
 
     ``friction`` is ``none``, ``identified`` (MuJoCo damping and frictionloss from the lab's
-    identification) or a ``*.json`` of ``pacro identify`` (also its armature). The entries
-    below are also the run commands' ``--help``.
+    identification) or a ``*.json`` of ``pacro identify`` (also its armature).
+    ``uncertainty`` makes the plant one arm drawn from what is known of the real one
+    (:mod:`pacro.rig.uncertainty`: ``lab``, or a ``pacro identify`` file's 95 % intervals
+    with the same stated ranges), per ``sample_seed`` (default: the sensors' seed, so every
+    seed is another arm); :meth:`resolved` draws it into ``sample``, which the record keeps.
+    The fields given beside it win over the draw. The entries below are also the run
+    commands' ``--help``.
 
     Attributes:
         pendulum_mass: Plant only: pendulum mass [kg].
@@ -50,6 +62,10 @@ class PlantSettings:
         armature: Plant only: rotor inertia per arm joint [kg m^2].
         torque_scale: Applied torque = scale x commanded + bias.
         torque_bias: Torque offset on every arm joint [N m].
+        uncertainty: Plant only: one arm drawn per seed from what is known of the real one:
+            none, lab (the identified intervals and stated ranges) or a pacro identify file.
+        sample_seed: Plant only: seed of that draw (default: --noise-seed).
+        sample: The drawn arm (resolved from ``uncertainty``; not an option).
     """
 
     pendulum_mass: float | None = field(default=None, metadata=option(
@@ -62,8 +78,17 @@ class PlantSettings:
         name="plant_armature"))  # [kg m^2]
     torque_scale: float = 1.0  # [-]
     torque_bias: float = 0.0  # [N m]
+    uncertainty: str | None = field(default=None, metadata=option(
+        name="plant_uncertainty", metavar="|".join(uncertainty_choices()) + "|PARAMS.json"))
+    sample_seed: int | None = field(default=None, metadata=option(
+        name="plant_seed", low=0))
+    sample: PlantSample | None = field(default=None, metadata=option(cli=False))
 
     def __post_init__(self) -> None:
+        check_uncertainty_name(self.uncertainty)
+        if self.sample_seed is not None and not (isinstance(self.sample_seed, int)
+                                                 and self.sample_seed >= 0):  # fmt: skip
+            raise ParameterError("sample_seed", self.sample_seed, "an integer >= 0")
         for name in ("pendulum_mass", "pendulum_length"):
             value = getattr(self, name)
             if value is not None:
@@ -75,22 +100,51 @@ class PlantSettings:
         _finite("torque_bias", self.torque_bias)
 
     @property
+    def sampled(self) -> bool:
+        """The plant is drawn from an uncertainty."""
+        return self.uncertainty not in (None, NO_UNCERTAINTY)
+
+    def resolved(self, noise_seed: int, markers: int = 0) -> PlantSettings:
+        """These settings with the arm drawn (``sample``), if an uncertainty asks for one.
+
+        Args:
+            noise_seed: The sensors' seed (the draw's when ``sample_seed`` is ``None``).
+            markers: Marker sites on the plant's pendulum (each gets its offset).
+        """
+        if not self.sampled or self.sample is not None:
+            return self
+        seed = noise_seed if self.sample_seed is None else self.sample_seed
+        return replace(self, sample=get_uncertainty(self.uncertainty).sample(seed, markers))
+
+    @property
     def same_model(self) -> bool:
         """The plant's model is the planner's."""
-        return all(v is None for v in (self.pendulum_mass, self.pendulum_length, self.friction,
-                                       self.armature))  # fmt: skip
+        return self.sample is None and all(v is None for v in (
+            self.pendulum_mass, self.pendulum_length, self.friction, self.armature))
+
+    @property
+    def torque_offsets(self) -> tuple[float, ...]:
+        """Per arm joint, the torque added to the scaled command [N m] (bias minus offset)."""
+        offset = self.sample.offset if self.sample is not None else (0.0,) * 4
+        return tuple(self.torque_bias - o for o in offset)
 
     @property
     def exact_actuation(self) -> bool:
         """Torques are applied as commanded."""
-        return self.torque_scale == 1.0 and self.torque_bias == 0.0
+        return self.torque_scale == 1.0 and all(b == 0.0 for b in self.torque_offsets)
 
     def apply(self, planner: WamParams) -> WamParams:
-        """The plant's parameters: the planner's with this mismatch."""
+        """The plant's parameters: the planner's, then the draw, then the fields given."""
+        params = planner
+        s = self.sample
+        if s is not None:
+            pend = replace(planner.pendulum, mass=planner.pendulum.mass * s.pendulum_mass_scale)
+            params = replace(planner, damping=tuple(s.damping), friction=tuple(s.coulomb),
+                             armature=tuple(s.armature), pendulum=pend)  # fmt: skip
         options = ModelOptions(pendulum_length=self.pendulum_length,
                                pendulum_mass=self.pendulum_mass, friction=self.friction,
                                armature=self.armature)  # fmt: skip
-        return options.apply(planner)
+        return options.apply(params)
 
 
 @dataclass(frozen=True)

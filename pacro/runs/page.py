@@ -113,7 +113,9 @@ def _setup_rows(cfg: dict) -> list[tuple[str, str]]:
     mpc = cfg.get("mpc") or {}
     delays = [f"actuation {dist.get('delay_steps', 0)} steps"] if dist else []
     if mpc:
-        delays.append("computation " + ("measured" if mpc.get("measured_delay") else
+        measured = "drawn from " + mpc["delay_distribution"] if mpc.get("delay_distribution") \
+            else "measured"  # fmt: skip
+        delays.append("computation " + (measured if mpc.get("measured_delay") else
                                         f"{mpc.get('compute_delay', 0)} steps"))
     if delays:
         rows.append(("delays", ", ".join(delays)))
