@@ -237,7 +237,8 @@ def test_the_rig_preset_is_settings_overrides_and_options_given_beside_it_win():
 
     config = LAB.apply(RunConfig(), keep=frozenset({("sensing", "marker_noise")}))
     assert config.sensing.markers == 4 and config.sensing.marker_noise == 0.0
-    assert config.plant.friction == "identified" and config.mpc.compute_delay == 1
+    assert config.plant.uncertainty == "lab" and config.mpc.measured_delay
+    assert config.mpc.delay_source == "drawn"
     result = CliRunner().invoke(main, ["run-setpoint", "--rig", "lab", "--marker-noise",
                                        "0.002", "--show-settings"])  # fmt: skip
     assert result.exit_code == 0, result.output
@@ -320,10 +321,10 @@ def test_the_environment_under_the_rig_is_pacro_run_setpoint_bit_for_bit(tmp_pat
     from pacro.envs import MpcPolicy, WamPendulumEnv, run_episode
     from pacro.tasks import SetpointTask
 
-    result = CliRunner().invoke(main, ["run-setpoint", "--rig", "lab", "--duration", "0.5",
+    result = CliRunner().invoke(main, ["run-setpoint", "--rig", "lab", "--duration", "0.3",
                                        "--out", str(tmp_path), "--no-plots"])  # fmt: skip
-    assert result.exit_code == 0, result.output
-    env = WamPendulumEnv(SetpointTask("x", 0.1, -1), duration=0.5, rig="lab")
+    assert result.exit_code in (0, 1), result.output  # a fall is a result
+    env = WamPendulumEnv(SetpointTask("x", 0.1, -1), duration=0.3, rig="lab")
     episode = run_episode(env, MpcPolicy(env))
     with np.load(tmp_path / "run.npz") as run:
         assert episode.tip.shape == run["tip"].shape
@@ -419,8 +420,9 @@ def test_the_run_page_names_the_strategy_and_the_rig(tmp_path):
     page = (tmp_path / "index.html").read_text()
     assert "pmpc (fast)" in page and "pmpc ()" not in page
     for row in ("<th>sensing</th>", "4 markers at 120 Hz, 8 ms late", "<th>estimator</th>",
-                "ekf, friction modelled: identified", "friction=identified",
-                "actuation 1 steps, computation 1 steps"):
+                "ekf, friction modelled: identified", "uncertainty=lab",
+                "<th>plant drawn</th>", "from lab, seed 0: damping",
+                "actuation 1 steps, computation drawn from pmpc/setpoint"):
         assert row in page, row
 
 

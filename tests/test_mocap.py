@@ -89,11 +89,13 @@ def test_the_rig_grid_sets_every_preset_value_explicitly():
     from pacro.experiments.rig import RIG_COMPUTE_DELAYS, RIG_LATENCIES, rig_grid
 
     grid = rig_grid()
-    assert len(grid) == len({s.key for s in grid}) == 465
+    # the preset's drawn delay is not one of the fixed delays studied: 9 runs more than with
+    # its former fixed 1 step
+    assert len(grid) == len({s.key for s in grid}) == 474
     assert {s.pendulum_latency_s for s in grid} == set(RIG_LATENCIES)
-    assert {s.compute_delay for s in grid} == set(RIG_COMPUTE_DELAYS)
-    assert all(s.markers == 4 and s.plant_friction == "identified" and s.delay_steps == 1
-               for s in grid)  # fmt: skip
+    assert {s.compute_delay for s in grid} == {*RIG_COMPUTE_DELAYS, "drawn"}
+    assert all(s.markers == 4 and ("plant_uncertainty", "lab") in s.settings
+               and s.delay_steps == 1 for s in grid)  # fmt: skip
     hold = next(s for s in grid if s.task == "setpoint" and s.distance == 0.0)
     sensing = hold.run_config().sensing
     assert sensing.markers == 4 and sensing.resolved_estimator == "ekf"

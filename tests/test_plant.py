@@ -137,7 +137,9 @@ def test_run_options_reach_the_run_and_its_summary(tmp_path):
     assert settings["model"]["pendulum_length"] == 0.35
     assert settings["plant"] == {"pendulum_mass": 0.45, "pendulum_length": None,
                                  "friction": "identified", "armature": None,
-                                 "torque_scale": 0.95, "torque_bias": 0.0}  # fmt: skip
+                                 "torque_scale": 0.95, "torque_bias": 0.0,
+                                 "uncertainty": None, "sample_seed": None,
+                                 "sample": None}  # fmt: skip
     assert settings["sensing"]["joint_noise"] == 1e-4
     assert settings["sensing"]["pendulum_rate_hz"] == 120.0
     assert settings["disturbances"]["delay_steps"] == 1

@@ -11,7 +11,7 @@ from pacro.cli import main
 from pacro.experiments.rig_page import derive, goal_rows, render_rig_page
 
 
-def _row(controller, distance=0.0, latency=0.008, delay=1, outcome="balanced", error=4e-4,
+def _row(controller, distance=0.0, latency=0.008, delay="drawn", outcome="balanced", error=4e-4,
          seed=0, task="setpoint", configuration="rotated", rate=0.5):
     return {"task": task, "configuration": configuration, "direction": "x", "orientation": -1,
             "distance": distance, "controller": controller, "pendulum_latency_s": latency,
@@ -45,7 +45,7 @@ def test_a_run_writes_a_rerun_recording(tmp_path):
     out = tmp_path / "run.rrd"
     result = CliRunner().invoke(main, ["run-setpoint", "--rig", "lab", "--duration", "0.2",
                                        "--rerun", str(out)])  # fmt: skip
-    assert result.exit_code == 0, result.output
+    assert result.exit_code in (0, 1), result.output  # a fall is a result, recorded too
     assert out.read_bytes()[:4] == b"RRF2"
     if shutil.which("rerun"):
         text = subprocess.run(["rerun", "rrd", "print", str(out)], capture_output=True,

@@ -45,7 +45,10 @@ def _controller_side(config, monkeypatch) -> dict:
     monkeypatch.setattr(sensing_module, "make_estimator", spy)
     p = prepare(SetpointTask("x", 0.1, -1), config)
     EstimatedSensing(p.config.sensing, p.pin_model, p.mj_model.nq, float(p.mj_model.opt.timestep))
-    return {"planner": p.params, "model": _model_digest(p.pin_model), "mpc": p.config.mpc,
+    # The delay draws follow the noise seed: they stand for the controller's computer, not
+    # for the plant, and are the only field the seed may move.
+    mpc = replace(p.config.mpc, delay_seed=0)
+    return {"planner": p.params, "model": _model_digest(p.pin_model), "mpc": mpc,
             "plan": (np.asarray(p.plan.xs).tobytes(), np.asarray(p.plan.us).tobytes()),
             **built}  # fmt: skip
 

@@ -51,6 +51,7 @@ from .run import (
     format_summary,
     prepare,
     resolve_run,
+    resolved_plant,
     run,
 )
 from .settings import (
@@ -112,6 +113,7 @@ __all__ = [
     "Trajectory",
     "barrier_value",
     "build_models",
+    "resolved_plant",
     "circle",
     "classify",
     "figure_eight",

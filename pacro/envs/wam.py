@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from .._numbers import is_finite
-from ..control import RunConfig, build_models
+from ..control import RunConfig, build_models, resolved_plant
 from ..exceptions import ParameterError
 from ..models import ModelOptions, get_configuration, load_mujoco
 from ..rig import ClosedLoop, Disturbances, PlantSettings, SensingSettings, get_preset
@@ -112,6 +112,8 @@ class WamPendulumEnv(gym.Env):
             keep = frozenset((g, f.name) for g, v in given.items() if v is not None
                              for f in dataclasses.fields(v))  # fmt: skip
             config = get_preset(rig).apply(config, keep)
+        # The plant's arm drawn once (an uncertain plant), as pacro run-* records it.
+        config = dataclasses.replace(config, plant=resolved_plant(config))
         self.config = config
         """The run configuration this environment is (controller fields unused)."""
         self.configuration, self.preset, self.duration = configuration, preset, duration

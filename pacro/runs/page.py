@@ -87,8 +87,16 @@ def _setup_rows(cfg: dict) -> list[tuple[str, str]]:
     rows = []
     plant = {k: v for k, v in (cfg.get("plant") or {}).items()
              if v is not None and not (k == "torque_scale" and v == 1.0)
-             and not (k == "torque_bias" and v == 0.0)}  # fmt: skip
+             and not (k == "torque_bias" and v == 0.0) and k != "sample"}  # fmt: skip
     rows.append(("plant", ", ".join(f"{k}={v}" for k, v in plant.items()) or "the planner's"))
+    sample = (cfg.get("plant") or {}).get("sample")
+    if sample:
+        def four(key):
+            return " / ".join(f"{v:.3g}" for v in sample[key])
+        rows.append(("plant drawn", f"from {sample['source']}, seed {sample['seed']}: damping "
+                     f"{four('damping')} N m s/rad, Coulomb {four('coulomb')} N m, armature "
+                     f"{four('armature')} kg m^2, offset {four('offset')} N m, pendulum mass "
+                     f"x{sample['pendulum_mass_scale']:.3f}"))  # fmt: skip
     sensing = cfg.get("sensing") or {}
     if sensing:
         markers = sensing.get("markers")
