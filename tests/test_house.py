@@ -140,7 +140,7 @@ def test_a_new_controller_is_one_registry_line(monkeypatch):
             return self.u
 
     monkeypatch.setitem(CONTROLLERS, "hold", ControllerEntry(Hold, preplan=False))
-    assert "--controller [pmpc|mpc|lqr|hold]" in _help(["run-setpoint"])
+    assert "--controller [pmpc|mpc|lqr|lab-lqr|hold]" in _help(["run-setpoint"])
     result = run(SetpointTask(), RunConfig(controller="hold", duration=0.05))
     np.testing.assert_array_equal(result.record.tau, 0.5)
     assert result.settings.preplan is None

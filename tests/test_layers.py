@@ -13,7 +13,7 @@ LAYERS = {
                      "_vocabulary", "_registry", "__init__"), 0),
     "models": 1, "validate": 2, "estimation": 2, "runs": 2, "tasks": 2,
     "rig": 3, "viz": 3, "logs": 3, "control": 4,
-    "experiments": 5, "envs": 5, "cli": 6,
+    "experiments": 5, "envs": 5, "twin": 6, "cli": 7,
 }  # fmt: skip
 APART = {frozenset(("validate", "runs")), frozenset(("validate", "tasks")),
          frozenset(("validate", "estimation"))}  # same layer, and must not use each other

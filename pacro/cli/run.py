@@ -44,7 +44,9 @@ def run_options(func: Callable[..., Any]) -> Callable[..., Any]:
         click.option("--controller", type=RegistryChoice(names_of("control", "CONTROLLERS")),
                      default="pmpc",
                      show_default=True,
-                     help="pmpc: preplanned MPC; mpc: plain MPC; lqr: the lab's, along the plan."),
+                     help="pmpc: preplanned MPC; mpc: plain MPC; lqr: the lab's gains along "
+                          "PMPC's plan; lab-lqr: the lab's LQR as it ran (its plan, weights, "
+                          "one torque per f steps)."),
         click.option("--horizon", type=click.IntRange(min=1), default=20, show_default=True,
                      help="MPC nodes H."),
         click.option("--factor", type=click.IntRange(min=1), default=4, show_default=True,
@@ -346,12 +348,9 @@ def run_figure_eight(radius: float, omega: int, plane: str, ramp_time: float, **
 
 def _log_start(path: Path, fmt: str, configuration: str) -> tuple[float, ...]:
     """The first sample of a real log as an initial state: its joints and hinge angles."""
-    from ..logs import LogKinematics, LogModel, read_log
+    from ..logs import read_log, start_state
 
-    log = read_log(path, fmt)
-    _, _, hinges = LogKinematics(LogModel(configuration=configuration)).measure(
-        log.q[:1], log.direction[:1])
-    return tuple(float(v) for v in (*log.q[0], *hinges[0]))
+    return start_state(read_log(path, fmt), configuration)
 
 
 @click.command("run-trajectory", cls=RunCommand)

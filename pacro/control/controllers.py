@@ -16,10 +16,11 @@ import numpy as np
 from .._registry import lookup
 from ..tasks.trajectories import Trajectory
 from .controller import Controller
+from .lab_lqr import LabLqrController, lab_plan_formulation
 from .lqr import LqrController
 from .mpc import MpcController
 from .preplan import Preplan, PreplanSettings
-from .problem import ProblemFactory
+from .problem import ProblemFactory, ProblemSettings
 from .settings import ControllerSettings
 
 
@@ -51,10 +52,14 @@ class ControllerEntry:
     Attributes:
         build: Builds it from the run's inputs.
         preplan: It runs along an offline FDDP plan (made before the loop).
+        plan_formulation: Its own plan, ``(setpoint, period [s]) -> (plan settings,
+            problem settings)`` (``None``: the strategy's plan).
     """
 
     build: Callable[[ControllerInputs], Controller]
     preplan: bool
+    plan_formulation: Callable[[bool, float], tuple[PreplanSettings, ProblemSettings]] | None \
+        = None  # fmt: skip
 
 
 def _mpc(inputs: ControllerInputs) -> MpcController:
@@ -69,10 +74,17 @@ def _lqr(inputs: ControllerInputs) -> LqrController:
     return LqrController(inputs.plan, inputs.plan_settings.node_dt, inputs.torque_limits)
 
 
+def _lab_lqr(inputs: ControllerInputs) -> LabLqrController:
+    s = inputs.settings
+    return LabLqrController(inputs.plan, s.factor, s.sim_dt, inputs.torque_limits)
+
+
 CONTROLLERS: dict[str, ControllerEntry] = {
     "pmpc": ControllerEntry(_mpc, preplan=True),  # MPC within the plan's tilt bounds
     "mpc": ControllerEntry(_mpc, preplan=False),
     "lqr": ControllerEntry(_lqr, preplan=True),  # the lab's: the plan's torques and gains
+    # the lab's as it ran: its own plan and weights, a torque per control tick (f steps)
+    "lab-lqr": ControllerEntry(_lab_lqr, preplan=True, plan_formulation=lab_plan_formulation),
 }
 """Controllers by name."""
 

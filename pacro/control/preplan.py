@@ -26,12 +26,15 @@ class PreplanSettings:
         crop_step: Simulation step after which the planned tip trajectory is held at its value
             there (the report: 1500); ``None`` keeps it whole.
         max_iterations: FDDP iteration limit.
+        rollout_start: Tell FDDP the quasi-static guess is feasible (the lab's LQR plan), so it
+            starts from its rollout; else the held initial state with gaps.
     """
 
     node_dt: float = 0.002  # [s]
     velocity_penalty: float = 0.5  # [s^2/rad^2]
     crop_step: int | None = 1500
     max_iterations: int = 200
+    rollout_start: bool = False
 
     def __post_init__(self) -> None:
         if not (is_finite(self.node_dt) and self.node_dt > 0):
@@ -95,7 +98,7 @@ def preplan(factory: ProblemFactory, task: Trajectory, settings: PreplanSettings
     us0 = problem.quasiStatic(xs0[:-1])
     solver = crocoddyl.SolverBoxFDDP(problem)
     start = time.perf_counter()
-    converged = solver.solve(xs0, us0, settings.max_iterations, False)
+    converged = solver.solve(xs0, us0, settings.max_iterations, settings.rollout_start)
     elapsed = time.perf_counter() - start
     xs, us = np.array(solver.xs), np.array(solver.us)
     model, data = factory.model, factory.model.createData()

@@ -19,6 +19,7 @@ from .barriers import ActivationModelLogBarrier, LogBarrier
 TIP_FRAME = "pendulum_tip"
 PIVOT_FRAME = "pendulum_base"
 JOINT_BARRIERS = ("log", "quadratic", "none")
+CONTROL_REFERENCES = ("gravity", "zero")
 
 
 SMOOTH_ACCELERATION = 1e-4  # [s^4/rad^2]
@@ -50,6 +51,9 @@ class CostWeights:
             (0: off) [s^4/rad^2]. A correction costs in proportion to the square of its
             frequency, so the ringing that cheap torques allow is damped while slow motion
             stays nearly free.
+        pendulum_posture: Hinge angles about the initial ones (running nodes) [1/rad^2].
+        terminal_posture: All joint positions about the initial ones, at the terminal
+            node [1/rad^2].
     """
 
     tip: float = 5e3
@@ -66,6 +70,8 @@ class CostWeights:
     terminal_velocity: float = 10.0
     terminal_plan: float = 0.0
     acceleration: float = 0.0
+    pendulum_posture: float = 0.0
+    terminal_posture: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in self.__dict__.items():
@@ -141,6 +147,8 @@ class ProblemSettings:
             with bounds of (1 - margin) x limit, so the MPC has room to correct what the
             plan did not foresee; the actuators still get the full limit [-].
         weights: Cost weights.
+        control_reference: What the control cost pulls the torques towards: ``gravity``
+            (the initial posture's gravity torques) or ``zero`` (the lab's LQR plan).
         threads: Threads Crocoddyl evaluates the nodes with (OpenMP; at most the cores of the
             process, and 1 with a Python-derived model). Results do not depend on it. Left to
             OpenMP, an all-native problem takes every core, which collapses when the process
@@ -156,8 +164,12 @@ class ProblemSettings:
     torque_margin: float = 0.0  # [-]
     weights: CostWeights = field(default_factory=CostWeights)
     threads: int = 1
+    control_reference: str = "gravity"
 
     def __post_init__(self) -> None:
+        if self.control_reference not in CONTROL_REFERENCES:
+            raise UnknownNameError("control reference", self.control_reference,
+                                   CONTROL_REFERENCES)  # fmt: skip
         if not (isinstance(self.threads, int) and self.threads >= 1):
             raise ParameterError("threads", self.threads, "an integer >= 1")
         if self.actuation not in ACTUATIONS:
@@ -228,6 +240,10 @@ class ProblemFactory:
         gravity = pin.computeGeneralizedGravity(model, data, q0)
         self.u_ref = gravity[: self.nu].copy()
         self.u_ref[N_ARM:] = 0.0  # hinge inputs (full/penalized actuation) are never applied
+        # What the control cost pulls the torques towards: the initial gravity torques, or
+        # zero (the lab's LQR plan).
+        self.control_reference = self.u_ref if settings.control_reference == "gravity" else \
+            np.zeros(self.nu)  # fmt: skip
         self.torque_limits = np.asarray(torque_limits, dtype=float).copy()
         limits = (1.0 - settings.torque_margin) * self.torque_limits
         hinge_bound = 1.0 if settings.actuation == "penalized" else 0.0  # [N m], never reached
@@ -290,9 +306,11 @@ class ProblemFactory:
         xw = np.zeros(2 * nv)
         if not terminal:
             xw[:N_ARM] = w.arm_posture
+            xw[N_ARM:nv] = w.pendulum_posture
             xw[nv : nv + N_ARM] = w.arm_velocity + velocity_penalty
             xw[nv + N_ARM :] = w.pendulum_velocity
         else:
+            xw[:nv] = w.terminal_posture
             xw[nv:] = w.terminal_velocity
         plan = None
         if terminal and with_angle_barrier and w.terminal_plan > 0:
@@ -306,7 +324,7 @@ class ProblemFactory:
         )
         angle = None
         if not terminal:
-            control = crocoddyl.ResidualModelControl(state, self.u_ref)
+            control = crocoddyl.ResidualModelControl(state, self.control_reference)
             uw = np.ones(nu)
             if self.settings.actuation == "penalized":
                 uw[N_ARM:] = self.settings.hinge_penalty / max(w.control, 1e-12)

@@ -17,7 +17,7 @@ from dataclasses import dataclass, replace
 from typing import Protocol
 
 from ..exceptions import UnknownNameError
-from .controllers import uses_plan
+from .controllers import get_controller, uses_plan
 from .delays import DRAWN, distribution_key
 from .preplan import PreplanSettings
 from .problem import CostWeights, ProblemSettings
@@ -190,7 +190,13 @@ class _Common:
             if request.measured_delay and request.delay_source == DRAWN else "",
         )
         plan = plan_problem = None
-        if uses_plan(controller):  # LQR runs along the plan PMPC would follow
+        own = get_controller(controller).plan_formulation
+        if own is not None:  # a controller with a plan of its own (the lab's LQR)
+            plan, plan_problem = own(setpoint, request.factor * request.sim_dt)
+            plan = preplan or plan
+            if preplan_weights is not None:
+                plan_problem = replace(plan_problem, weights=preplan_weights)
+        elif uses_plan(controller):  # LQR runs along the plan PMPC would follow
             plan = preplan or (SETPOINT_PREPLAN if setpoint else PATH_PREPLAN)
             # The plan keeps the online problem's torque margin, so the MPC can follow it.
             plan_problem = ProblemSettings(

@@ -49,11 +49,13 @@ class Frame:
         taken: When it was taken [s].
         direction: The pole's measured unit direction in the world, pivot to tip.
         hinges: The two hinge angles it gives at the arm's joint reading then [rad].
+        arrives: When it reaches the estimator [s] (taken + latency; ``nan``: unknown).
     """
 
     taken: float
     direction: np.ndarray
     hinges: np.ndarray
+    arrives: float = float("nan")
 
 
 class Estimator(ABC):
@@ -63,7 +65,10 @@ class Estimator(ABC):
     loop step ``k`` (time ``t0 + k dt``), in this order:
 
     1. :meth:`predict` (from step 1 on): advance one step of ``dt`` under the torques last
-       given to :meth:`apply`;
+       given to :meth:`apply`; an estimator that integrates between readings at their own
+       times (:attr:`uneven`, the lab's observer) is instead advanced to each frame's
+       arrival (:attr:`Frame.arrives`) before that frame, and to the step's time before the
+       joints;
     2. :meth:`update_joints` with the arm's encoder reading taken at this step;
     3. :meth:`update_capture` with every motion-capture frame delivered by now, oldest first;
        a frame carries the instant it was taken (:attr:`Frame.taken`), which may lie in the
@@ -88,6 +93,8 @@ class Estimator(ABC):
     z: np.ndarray
     t: float
     stats: EstimatorStats
+    uneven: bool = False
+    """It integrates to each reading's own time: :meth:`predict` takes that time."""
 
     @abstractmethod
     def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
@@ -98,8 +105,8 @@ class Estimator(ABC):
         """The arm torques commanded to act from now until the next step [N m]."""
 
     @abstractmethod
-    def predict(self) -> None:
-        """Advance the estimate one step of ``dt`` (its time by ``dt``)."""
+    def predict(self, t: float | None = None) -> None:
+        """Advance the estimate one step of ``dt``, or to time ``t`` [s] (:attr:`uneven`)."""
 
     @abstractmethod
     def update_joints(self, q_arm: np.ndarray) -> bool:

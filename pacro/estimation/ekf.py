@@ -185,8 +185,8 @@ class ExtendedKalmanFilter(Estimator):
         self.u[:] = u
         self._hu[self._k % self._cap] = u
 
-    def predict(self) -> None:
-        """Advance one step of ``dt`` under the applied torque."""
+    def predict(self, t: float | None = None) -> None:
+        """Advance one step of ``dt`` under the applied torque (fixed steps: ``t`` unused)."""
         i = self._k % self._cap
         self._hlin[i] = self.z
         self._propagate(self.dt, self.u)

@@ -2,9 +2,13 @@
 
 The state is predicted with the planner's model (semi-implicit Euler under the applied
 torques) and corrected with constant gains on the position innovation of each reading:
-``q += LP e``, ``v += LD e`` and, for the arm, ``d += LI e`` (a torque offset). A tick
-without a reading is not corrected. A late frame is applied when it arrives, as on the rig
-(``rig.md``: gains LP 0.25, LD 25, LI 0 on the real robot).
+``q += LP e``, ``v += LD e`` and, for the arm, ``d += LI e`` (a torque offset). As the lab's
+(``src_cpp/state_observer/LuenbergObserver.cpp``) it is driven by the readings: each one
+integrates the model from the previous reading's time to its own in ``substeps`` steps
+(uneven: the joints every 2 ms, the frames at 120 Hz on arrival between them), then
+corrects what it measured; what was not measured is not corrected (zero gain on ticks
+without a frame). A late frame is applied when it arrives, as on the rig (``rig.md``: gains
+LP 0.25, LD 25, LI 0 on the real robot).
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ class LuenbergerSettings:
         damping: Viscous friction the prediction models on each arm joint [N m s/rad].
         coulomb: Coulomb friction it models, ``coulomb x tanh(v / coulomb_velocity)`` [N m].
         coulomb_velocity: Joint speed of the smoothing [rad/s].
+        substeps: Integration steps between two readings (the lab's 5) [-].
     """
 
     position_gain: float = 0.25  # [-]
@@ -38,9 +43,12 @@ class LuenbergerSettings:
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
     coulomb_velocity: float = 0.3  # [rad/s]
+    substeps: int = 5
 
     def __post_init__(self) -> None:
         check_friction(self.damping, self.coulomb, self.coulomb_velocity)
+        if not (isinstance(self.substeps, int) and self.substeps >= 1):
+            raise ParameterError("substeps", self.substeps, "an integer >= 1")
         for name in ("position_gain", "velocity_gain", "integral_gain"):
             value = getattr(self, name)
             if not (is_finite(value) and value >= 0):
@@ -48,7 +56,7 @@ class LuenbergerSettings:
 
 
 class LuenbergerObserver(Estimator):
-    """Model prediction + constant-gain correction (built once; the EKF's interface).
+    """Model prediction + constant-gain correction, per reading (built once).
 
     Args:
         model: The planner's Pinocchio model.
@@ -72,6 +80,7 @@ class LuenbergerObserver(Estimator):
         self._friction = bool(self._damping.any() or self._coulomb.any())
         self.t = 0.0
         self.stats = EstimatorStats()
+        self.uneven = True
 
     def reset(self, x0: np.ndarray, t0: float = 0.0, u0: np.ndarray | None = None) -> None:
         """Start at ``x0`` at ``t0`` with torque ``u0``."""
@@ -85,19 +94,24 @@ class LuenbergerObserver(Estimator):
         """The arm torques acting from now [N m]."""
         self.u[:] = u
 
-    def predict(self) -> None:
-        """One step of the model under the applied torque."""
+    def predict(self, t: float | None = None) -> None:
+        """Integrate the model under the applied torque to time ``t`` (default: one ``dt``)."""
+        end = self.t + self.dt if t is None else float(t)
+        h = (end - self.t) / self.s.substeps
+        if h <= 0.0:  # a reading at the estimate's own time
+            return
         n, z = self.n, self.z
         q, v = z[:n], z[n : 2 * n]
-        self._tau[:N_ARM] = self.u + z[2 * n :]
-        if self._friction:  # the modelled friction: viscous + smoothed Coulomb
-            va = v[:N_ARM]
-            self._tau[:N_ARM] -= self._damping * va + self._coulomb * np.tanh(
-                va / self.s.coulomb_velocity)
-        a = pin.aba(self.model, self.data, q, v, self._tau)
-        v += self.dt * a
-        q += self.dt * v
-        self.t += self.dt
+        for _ in range(self.s.substeps):
+            self._tau[:N_ARM] = self.u + z[2 * n :]
+            if self._friction:  # the modelled friction: viscous + smoothed Coulomb
+                va = v[:N_ARM]
+                self._tau[:N_ARM] -= self._damping * va + self._coulomb * np.tanh(
+                    va / self.s.coulomb_velocity)
+            a = pin.aba(self.model, self.data, q, v, self._tau)
+            v += h * a
+            q += h * v
+        self.t = end
 
     def _correct(self, y: np.ndarray, rows: slice, arm: bool) -> None:
         n, s, z = self.n, self.s, self.z

@@ -22,6 +22,7 @@ from .measure import (
     LogRun,
     estimate_start,
     measure_log,
+    start_state,
 )
 from .output import format_log_run, save_log_run
 
@@ -51,4 +52,5 @@ __all__ = [
     "reference_path",
     "residual_rms",
     "save_log_run",
+    "start_state",
 ]

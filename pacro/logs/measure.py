@@ -370,3 +370,15 @@ def measure_log(log: RobotLog, settings: ImportSettings | None = None) -> LogRun
         torque_limits=tuple(params.torque_limits),
         lab_figures=lab_figures(log, kin, tip, nominal, settings.reference, fmt),
     )  # fmt: skip
+
+
+def start_state(log: RobotLog, configuration: str = "lab") -> tuple[float, ...]:
+    """A log's first sample as a run's initial state: its 4 joints and 2 hinge angles [rad].
+
+    Args:
+        log: The log (in pacro's conventions).
+        configuration: The configuration whose mount the hinge angles are measured in.
+    """
+    _, _, hinges = LogKinematics(LogModel(configuration=configuration)).measure(
+        log.q[:1], log.direction[:1])
+    return tuple(float(v) for v in (*log.q[0], *hinges[0]))

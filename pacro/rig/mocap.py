@@ -149,7 +149,7 @@ class MotionCapture:
             if frame is None:
                 self.frames_skipped += 1
             else:
-                self._queue.append((taken + self.s.latency_s, frame))
+                self._queue.append((frame.arrives, frame))
             self._next += 1
         self._prev = (t, np.array(markers, dtype=float), np.array(q_arm, dtype=float))
 
@@ -181,4 +181,4 @@ class MotionCapture:
         pin.forwardKinematics(self.model, self.data, self._q)
         j = self._hinge
         rotation = (self.data.oMi[self.model.parents[j]] * self.model.jointPlacements[j]).rotation
-        return Frame(taken, d, np.array(hinge_angles(rotation.T @ d)))
+        return Frame(taken, d, np.array(hinge_angles(rotation.T @ d)), taken + s.latency_s)

@@ -105,11 +105,19 @@ class EstimatedSensing:
         self.mocap.observe(t, markers, q_arm)
         frames = self.mocap.deliver(t)
         start = time.perf_counter()
-        if k:
-            f.predict()
-            f.update_joints(q_arm)
-        for frame in frames:
-            f.update_capture(frame)
+        if f.uneven:  # each reading at its own time: the frames on arrival, then the joints
+            for frame in frames:
+                f.predict(min(frame.arrives, t))
+                f.update_capture(frame)
+            if k:
+                f.predict(t)
+                f.update_joints(q_arm)
+        else:
+            if k:
+                f.predict()
+                f.update_joints(q_arm)
+            for frame in frames:
+                f.update_capture(frame)
         self._out[:] = f.state
         self.times.append(time.perf_counter() - start)
         return self._out
