@@ -2,20 +2,18 @@
 
 import json
 import math
-from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
 
-import pacro.rig
 from pacro.control import RunConfig, SetpointTask, prepare
 from pacro.exceptions import ModelFileError, ParameterError, UnknownNameError
-from pacro.models import load_mujoco, preset_params
+from pacro.models import load_mujoco, preset_params, read_joint_params
+from pacro.models.options import LAB_JOINTS_FILE
 from pacro.rig import PlantSettings, get_preset
 from pacro.rig.uncertainty import (
     JOINT_FIELDS,
-    LAB_JOINTS_FILE,
     PlantSample,
     PlantUncertainty,
     get_uncertainty,
@@ -64,7 +62,8 @@ def test_the_draw_reaches_the_plant_and_its_record():
     np.testing.assert_allclose(p.mj_model.dof_armature[dof], s.armature)
     np.testing.assert_allclose(p.mj_model.dof_frictionloss[dof], s.coulomb)
     assert p.mj_model.dof_damping[4] == pytest.approx(s.hinge_damping)
-    assert p.params.armature == (0.0,) * 4  # the planner's model has none of it
+    # the controller's model is the identified arm's nominal one, never the draw
+    assert p.params.armature == read_joint_params(LAB_JOINTS_FILE).armature != s.armature
     # a replay of the resolved settings is the same arm, not a new draw
     q = prepare(SetpointTask("x", 0.1, -1), p.config)
     np.testing.assert_array_equal(q.mj_model.dof_damping, p.mj_model.dof_damping)
@@ -104,7 +103,7 @@ def test_perturbing_the_plant_turns_gravity_shifts_the_com_and_moves_markers():
 
 
 def _identify_file(tmp_path, **changes):
-    data = json.loads((Path(pacro.rig.__file__).parent / LAB_JOINTS_FILE).read_text())
+    data = json.loads(LAB_JOINTS_FILE.read_text())
     for key, value in changes.items():
         target = data
         *path, last = key.split(".")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from pathlib import Path
 
 import numpy as np
 
@@ -12,7 +13,14 @@ from ..exceptions import ParameterError, UnknownNameError
 from .joint_params import JointParams, is_params_file, read_joint_params
 from .wam import IDENTIFIED_FRICTION, TORQUE_LIMITS, PendulumParams, WamParams
 
-FRICTIONS: tuple[str, ...] = ("none", "identified")
+FRICTIONS: tuple[str, ...] = ("none", "identified", "lab-wam")
+"""Named joint parameters: none; the lab's published damping and Coulomb friction; pacro's
+identification of the lab's arm (:data:`LAB_JOINTS_FILE`: damping, Coulomb friction and
+armature)."""
+
+LAB_JOINTS_FILE = Path(__file__).with_name("lab_wam_joints.json")
+"""``pacro identify example:eight --test example:hold --out ...``: the real arm's damping,
+Coulomb friction, armature and offsets with their 95 % intervals."""
 
 
 def marker_fractions(n: int) -> tuple[float, ...]:
@@ -35,11 +43,16 @@ def check_friction_name(value: str | None, what: str) -> None:
     raise UnknownNameError(what, value, (*FRICTIONS, "PARAMS.json"))
 
 
+def carries_armature(value: str | None) -> bool:
+    """The friction option names a parameter set with an armature (``lab-wam`` or a file)."""
+    return value == "lab-wam" or is_params_file(value)
+
+
 def friction_params(value: str) -> JointParams:
     """The joint parameters a friction option names.
 
-    ``none``: zeros; ``identified``: the lab's damping and Coulomb friction; a ``pacro
-    identify`` file: all its parameters.
+    ``none``: zeros; ``identified``: the lab's damping and Coulomb friction; ``lab-wam``
+    (:data:`LAB_JOINTS_FILE`) or a ``pacro identify`` file: all its parameters.
 
     Raises:
         UnknownNameError: Neither a name nor a ``.json`` path.
@@ -49,6 +62,8 @@ def friction_params(value: str) -> JointParams:
     if value == "identified":
         return JointParams(damping=IDENTIFIED_FRICTION["damping"],
                            coulomb=IDENTIFIED_FRICTION["coulomb"])  # fmt: skip
+    if value == "lab-wam":
+        return read_joint_params(LAB_JOINTS_FILE)
     return read_joint_params(value) if is_params_file(value) else JointParams()
 
 
@@ -112,7 +127,7 @@ class ModelOptions:
         if self.friction is not None:
             jp = friction_params(self.friction)
             params = replace(params, damping=jp.damping, friction=jp.coulomb)
-            if is_params_file(self.friction):  # a file also carries the armature
+            if carries_armature(self.friction):  # a file also carries the armature
                 params = replace(params, armature=jp.armature)
         if self.armature is not None:
             params = replace(params, armature=(float(self.armature),) * 4)

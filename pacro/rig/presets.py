@@ -8,7 +8,9 @@ sees it), torques one step late, each solve's computation delay drawn from the m
 times (``--compute-delay drawn``: replayable), the EKF with the lab's
 published friction in its model (its own knowledge: another identification than the plant's;
 the planner has none) and tuned to the noise the lab expected (5e-4 rad, 1e-3 m), whatever
-the plant's sensors then do. A preset keeps
+the plant's sensors then do. The controller's model (planner and estimator) is the identified
+arm's nominal one (``--friction lab-wam``: its rotor inertia; the damping and Coulomb friction
+the planner cannot model), the plant's draw lies around it. A preset keeps
 the task's configuration and pendulum; every option given beside it wins.
 """
 
@@ -26,8 +28,8 @@ class RigPreset:
     Attributes:
         name: The preset's name (``--rig NAME``).
         overrides: ``(group, field, value)``: ``group`` a field of the run configuration
-            (``plant``, ``sensing``, ``disturbances``, ``mpc``), ``field`` one of its
-            dataclass's fields.
+            (``model``, ``plant``, ``sensing``, ``disturbances``, ``mpc``), ``field`` one of
+            its dataclass's fields.
     """
 
     name: str
@@ -51,6 +53,7 @@ LAB = RigPreset("lab", (
     ("mpc", "delay_source", "drawn"),
     ("sensing", "estimator", "ekf"), ("sensing", "estimator_friction", "identified"),
     ("sensing", "estimator_joint_noise", 5e-4), ("sensing", "estimator_marker_noise", 1e-3),
+    ("model", "friction", "lab-wam"),
 ))  # fmt: skip
 
 RIG_PRESETS: dict[str, RigPreset] = {LAB.name: LAB}

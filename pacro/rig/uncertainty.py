@@ -6,11 +6,12 @@ what was measured of it. :class:`PlantUncertainty` says what that is, and
 plant then is (:meth:`pacro.rig.PlantSettings.apply` and :func:`perturb_plant`); the
 controller's model and the estimator never see it.
 
-``lab`` (:data:`LAB_UNCERTAINTY`): the real WAM's damping, Coulomb friction, armature and
-torque offset, each uniform in its 95 % interval from ``pacro identify`` on the lab's tracking
-log (``lab_wam_joints.json``, made by ``pacro identify example:eight --test example:hold``);
-for what was never identified a stated range (each field's comment says why): the pendulum's
-mass and centre of mass, the printed hinges' friction, where the markers sit on the pole, and
+``lab`` (:func:`lab_uncertainty`): the real WAM's damping, Coulomb friction, armature and
+torque offset, each uniform in its 95 % interval from ``pacro identify`` on the lab's
+tracking log (``pacro/models/lab_wam_joints.json``, made by ``pacro identify example:eight
+--test example:hold``, also the named parameters ``lab-wam`` of ``--friction``); for what
+was never identified a stated range (each field's comment says why): the pendulum's mass and
+centre of mass, the printed hinges' friction, where the markers sit on the pole, and
 a tilt of the base. The markers' noise is a sensing setting (``--marker-noise``), varied by the
 sweeps that need it, not drawn here.
 """
@@ -20,7 +21,6 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
-from importlib import resources
 from pathlib import Path
 
 import mujoco
@@ -30,12 +30,12 @@ from .._numbers import is_finite
 from .._registry import lookup
 from ..exceptions import ModelFileError, ParameterError
 from ..models.joint_params import JointParams, is_params_file, read_joint_params
+from ..models.options import LAB_JOINTS_FILE
 
 JOINT_FIELDS: tuple[str, ...] = ("damping", "coulomb", "armature", "offset")
 """The identified per-joint parameters a sample draws (as :class:`JointParams` names them)."""
 
 NO_UNCERTAINTY = "none"
-LAB_JOINTS_FILE = "lab_wam_joints.json"
 _STREAM = 0x504C4E54  # the plant's own random stream, apart from the sensors' ("PLNT")
 
 Interval = tuple[float, float]
@@ -255,10 +255,8 @@ class PlantUncertainty:
 
 
 def lab_uncertainty() -> PlantUncertainty:
-    """The lab's WAM (:data:`LAB_JOINTS_FILE` and the stated ranges)."""
-    path = resources.files(__package__).joinpath(LAB_JOINTS_FILE)
-    with resources.as_file(path) as p:
-        return PlantUncertainty(read_joint_intervals(p), name="lab")
+    """The lab's WAM (:data:`~pacro.models.options.LAB_JOINTS_FILE` and the stated ranges)."""
+    return PlantUncertainty(read_joint_intervals(LAB_JOINTS_FILE), name="lab")
 
 
 UNCERTAINTIES = {"lab": lab_uncertainty}
