@@ -306,6 +306,32 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
     _run(specs, o)
 
 
+@sweep.command("twin")
+@click.option("--plants", type=click.IntRange(min=1), default=10, show_default=True,
+              help="Sampled plants (seeds 0, 1, ...) per task and controller.")
+@click.option("--controller", "controllers", default="lab-lqr", show_default=True,
+              help="List of lab-lqr (with the lab's observer), pmpc, mpc, lqr (with the EKF).")
+@click.option("--task", "tasks", default="hold,eight", show_default=True,
+              help="List of the real logs' tasks: hold, eight.")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Results folder (a rerun resumes it).")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Local processes, one run each, pinned [default: cores].")
+@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
+@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
+@click.option("--allow-mixed", is_flag=True,
+              help="Add records to a folder that holds records of another code version.")
+@click.option("--progress/--no-progress", default=True, show_default=True)
+@_handle_errors
+def sweep_twin(plants: int, controllers: str, tasks: str, **o: Any) -> None:
+    """The lab's real tasks under the rig, one sampled plant per seed (pacro twin reads it)."""
+    from ..experiments.twin import TWIN_CONTROLLERS, TWIN_TASKS, twin_grid
+
+    specs = twin_grid(plants, _choices(controllers, "--controller", tuple(TWIN_CONTROLLERS)),
+                      _choices(tasks, "--task", tuple(TWIN_TASKS)))  # fmt: skip
+    _run(specs, {**o, "save_runs": True})  # the twin's figures need each run's arrays
+
+
 @sweep.command("rig")
 @click.option("--seeds", type=click.IntRange(min=1), default=3, show_default=True,
               help="Noise seeds of the latency and delay scans.")
