@@ -3,7 +3,7 @@
 One module per command group: :mod:`.models` (build-models), :mod:`.validate`
 (validate-models), :mod:`.run` (run-*), :mod:`.sweep` (sweep ...), :mod:`.viz` (render,
 view), :mod:`.logs` (log import, validate-log, identify) and :mod:`.benchmark`
-(benchmark ...) and :mod:`.judge` (judge).
+(benchmark ...), :mod:`.judge` (judge) and :mod:`.twin` (twin).
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from .logs import identify_command, log_group, validate_log
 from .models import build_models
 from .run import run_circle, run_figure_eight, run_setpoint, run_spiral, run_trajectory
 from .sweep import sweep
+from .twin import twin_command
 from .validate import validate_models
 from .viz import render, view
 
@@ -37,7 +38,7 @@ def main(verbose: bool) -> None:
 
 for _command in (build_models, validate_models, run_setpoint, run_circle, run_spiral,
                  run_figure_eight, run_trajectory, benchmark, sweep, render, view, log_group,
-                 validate_log, identify_command, judge_command):  # fmt: skip
+                 validate_log, identify_command, judge_command, twin_command):  # fmt: skip
     main.add_command(_command)
 
 if __name__ == "__main__":  # pragma: no cover

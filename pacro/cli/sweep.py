@@ -313,6 +313,9 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
               help="List of lab-lqr (with the lab's observer), pmpc, mpc, lqr (with the EKF).")
 @click.option("--task", "tasks", default="hold,eight", show_default=True,
               help="List of the real logs' tasks: hold, eight.")
+@click.option("--ablations", type=click.IntRange(min=0), default=3, show_default=True,
+              help="Seeds of the lab's controller on the hold without one thing at a time "
+                   "(exact state, no latency, the EKF, no joint friction, no draw; 0: none).")
 @click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
               help="Results folder (a rerun resumes it).")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
@@ -323,12 +326,19 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
               help="Add records to a folder that holds records of another code version.")
 @click.option("--progress/--no-progress", default=True, show_default=True)
 @_handle_errors
-def sweep_twin(plants: int, controllers: str, tasks: str, **o: Any) -> None:
+def sweep_twin(plants: int, controllers: str, tasks: str, ablations: int, **o: Any) -> None:
     """The lab's real tasks under the rig, one sampled plant per seed (pacro twin reads it)."""
-    from ..experiments.twin import TWIN_CONTROLLERS, TWIN_TASKS, twin_grid
+    from ..experiments.twin import (
+        TWIN_CONTROLLERS,
+        TWIN_TASKS,
+        twin_ablation_grid,
+        twin_grid,  # fmt: skip
+    )
 
     specs = twin_grid(plants, _choices(controllers, "--controller", tuple(TWIN_CONTROLLERS)),
                       _choices(tasks, "--task", tuple(TWIN_TASKS)))  # fmt: skip
+    if ablations:
+        specs += [s for group in twin_ablation_grid(ablations).values() for s in group]
     _run(specs, {**o, "save_runs": True})  # the twin's figures need each run's arrays
 
 

@@ -13,6 +13,7 @@ the real hold's.
 from __future__ import annotations
 
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import LAB_PENDULUM
@@ -42,18 +43,20 @@ def twin_spec(task: str, controller: str, seed: int, **changes: object) -> RunSp
     if controller not in TWIN_CONTROLLERS:
         raise UnknownNameError("twin controller", controller, tuple(TWIN_CONTROLLERS))
     fields = rig_fields("lab")
-    pendulum = tuple((k, v) for k, v in LAB_PENDULUM.items())
-    settings = tuple(fields.pop("settings", ())) + pendulum
+    settings = {**dict(fields.pop("settings", ())), **LAB_PENDULUM}
     fields.update(estimator=TWIN_CONTROLLERS[controller], noise_seed=seed)
+    settings.update(dict(changes.pop("settings", ())))  # by option name: the later wins
     fields.update(changes)
-    extra = tuple(fields.pop("settings", ()))
     return RunSpec(configuration="lab", controller=controller, **TWIN_TASKS[task], **fields,
-                   settings=settings + extra)  # fmt: skip
+                   settings=tuple(settings.items()))  # fmt: skip
 
 
 def twin_grid(plants: int = 10, controllers: Sequence[str] = ("lab-lqr",),
-              tasks: Sequence[str] = tuple(TWIN_TASKS)) -> list[RunSpec]:  # fmt: skip
+              tasks: Sequence[str] = tuple(TWIN_TASKS), unknowns: TwinUnknowns | None = None,
+              ) -> list[RunSpec]:  # fmt: skip
     """``plants`` sampled plants (seeds 0, 1, ...) x ``tasks`` x ``controllers``.
+
+    The unknowns take ``unknowns``' values (default: the rig preset's).
 
     Raises:
         ParameterError: ``plants`` < 1.
@@ -61,4 +64,69 @@ def twin_grid(plants: int = 10, controllers: Sequence[str] = ("lab-lqr",),
     """
     if not (isinstance(plants, int) and plants >= 1):
         raise ParameterError("plants", plants, "an integer >= 1")
-    return [twin_spec(t, c, s) for s in range(plants) for t in tasks for c in controllers]
+    changes = unknowns.changes() if unknowns is not None else {}
+    return [twin_spec(t, c, s, **changes) for s in range(plants) for t in tasks
+            for c in controllers]  # fmt: skip
+
+
+TWIN_ABLATIONS: dict[str, dict] = {
+    "exact state": {"markers": None, "estimator": None, "pendulum_rate_hz": None,
+                    "pendulum_latency_s": 0.0, "joint_noise": 0.0, "marker_noise": 0.0},
+    "no frame latency": {"pendulum_latency_s": 0.0},
+    "the EKF instead of the observer": {"estimator": "ekf"},
+    "plant without joint friction": {"settings": (("plant_friction", "none"),)},
+    "plant = the controller's model": {"settings": (("plant_uncertainty", "none"),)},
+}  # fmt: skip
+"""What the lab's controller on the hold is run again without, one thing at a time: the
+evidence for why the twin differs from the real arm."""
+
+
+def twin_ablation_grid(seeds: int = 3, unknowns: TwinUnknowns | None = None,
+                       controller: str = "lab-lqr") -> dict[str, list[RunSpec]]:  # fmt: skip
+    """:data:`TWIN_ABLATIONS` on the hold, seeds 0 .. ``seeds`` - 1 (by ablation name)."""
+    if not (isinstance(seeds, int) and seeds >= 1):
+        raise ParameterError("seeds", seeds, "an integer >= 1")
+    base = unknowns.changes() if unknowns is not None else {}
+    return {name: [twin_spec("hold", controller, s, **{**base, **change}) for s in range(seeds)]
+            for name, change in TWIN_ABLATIONS.items()}  # fmt: skip
+
+
+CALIBRATION_LATENCIES: tuple[float, ...] = (0.0, 0.002, 0.004, 0.008)  # [s]
+"""Frame latencies tried on the hold: never measured on the rig (pacro's preset assumed 8 ms)."""
+CALIBRATION_MARKER_NOISES: tuple[float, ...] = (0.001, 0.003, 0.01)  # [m]
+"""Marker noise scales tried: the lab expected up to 1 cm (``rig.md``); its filter stays
+tuned to 1 mm."""
+
+
+@dataclass(frozen=True)
+class TwinUnknowns:
+    """The values of the twin's unknowns that the hold log is calibrated on.
+
+    Attributes:
+        latency_s: Motion capture's frame latency [s].
+        marker_noise_m: Marker noise scale [m].
+    """
+
+    latency_s: float = 0.008  # [s]
+    marker_noise_m: float = 0.001  # [m]
+
+    def changes(self) -> dict[str, object]:
+        """As :func:`twin_spec` changes."""
+        return {"pendulum_latency_s": self.latency_s, "marker_noise": self.marker_noise_m}
+
+    def text(self) -> str:
+        """E.g. ``latency 2 ms, marker noise 3 mm``."""
+        return (f"latency {self.latency_s * 1e3:g} ms, "
+                f"marker noise {self.marker_noise_m * 1e3:g} mm")  # fmt: skip
+
+
+def calibration_grid(seeds: int = 3) -> dict[TwinUnknowns, list[RunSpec]]:
+    """The lab's controller and observer on the hold, per candidate of the unknowns."""
+    if not (isinstance(seeds, int) and seeds >= 1):
+        raise ParameterError("seeds", seeds, "an integer >= 1")
+    out = {}
+    for latency in CALIBRATION_LATENCIES:
+        for noise in CALIBRATION_MARKER_NOISES:
+            u = TwinUnknowns(latency, noise)
+            out[u] = [twin_spec("hold", "lab-lqr", s, **u.changes()) for s in range(seeds)]
+    return out
