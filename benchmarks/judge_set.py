@@ -13,6 +13,11 @@ is judged against it (``pacro judge``). Its slices, all seeded (seed 32):
 - ``rig``: under ``--rig lab``, the hold, the headline, the circle and the spiral, and the
   lab's figure eight (one play of its reference, the lab's configuration and pendulum), by
   MPC, PMPC and LQR, 3 seeds each (45 runs).
+- ``mismatch``: under ``--rig lab``, what the plant is and the controller does not know,
+  one thing at a time, on the hold, the headline and the circle by MPC, PMPC and LQR (seed
+  0): the rotor inertia absent from the controller's model (``--friction none``), a pendulum
+  20 % heavier in the plant only, 5 mm of marker noise (the filter tuned to 1 mm), and the
+  lab's published friction in the plant instead of the draw's (36 runs).
 
     python benchmarks/judge_set.py
 """
@@ -90,8 +95,32 @@ def rig() -> list[RunSpec]:
                 specs.append(RunSpec(controller=c, noise_seed=seed, **task, **base))
             specs.append(RunSpec(controller=c, noise_seed=seed, task="reference",
                                  reference="example:eight", loops=1, configuration="lab",
-                                 **{**base, "settings": pendulum}))  # fmt: skip
+                                 **{**base, "settings": tuple(base.get("settings", ()))
+                                    + pendulum}))  # fmt: skip
     return specs
+
+
+MISMATCHES: dict[str, dict] = {
+    "armature not modelled": {"settings": (("friction", "none"),)},
+    "pendulum 20 % heavier": {"plant_pendulum_mass": 0.6},
+    "marker noise 5 mm": {"marker_noise": 0.005},
+    "published friction in the plant": {"plant_friction": "identified"},
+}
+
+
+def mismatch() -> list[tuple[RunSpec, str]]:
+    base = rig_fields("lab")
+    tasks = {k: v for k, v in rig_tasks().items() if k in ("hold", "headline", "circle")}
+    out = []
+    for name, change in MISMATCHES.items():
+        fields_ = {**base, **{k: v for k, v in change.items() if k != "settings"}}
+        settings = dict(base.get("settings", ()))
+        settings.update(dict(change.get("settings", ())))
+        fields_["settings"] = tuple(settings.items())
+        for c in ("mpc", "pmpc", "lqr"):
+            for task in tasks.values():
+                out.append((RunSpec(controller=c, noise_seed=0, **task, **fields_), name))
+    return out
 
 
 def main() -> int:
@@ -105,6 +134,9 @@ def main() -> int:
                            "x f (no rule was tuned on them)", "runs": holdout(rng)},
         "rig": {"why": "--rig lab: hold, headline, circle, spiral and the lab's eight, MPC, "
                        "PMPC and LQR, 3 seeds", "runs": rig()},
+        "mismatch": {"why": "--rig lab with one plant-only mismatch the controller does not "
+                            "know: rotor inertia unmodelled, pendulum +20 %, 5 mm marker "
+                            "noise, the published friction", "runs": mismatch()},
     }
     doc = {"version": 1, "seed": SEED, "configurations": list(REPORT_CONFIGURATIONS),
            "made_by": "python benchmarks/judge_set.py", "slices": {}}  # fmt: skip

@@ -28,8 +28,9 @@ from pacro.experiments.judge import (
 
 def test_the_pre_registered_set_and_thresholds_load_and_say_why():
     s = load_judge_set()
-    assert {k: len(v) for k, v in s.slices.items()} == {"exp1": 72, "falls": 45,
-                                                         "holdout": 32, "rig": 45}
+    assert {k: len(v) for k, v in s.slices.items()} == {"exp1": 72, "falls": 77,
+                                                         "holdout": 32, "rig": 45,
+                                                         "mismatch": 36}  # fmt: skip
     assert all(s.why.values())
     assert {(x.controller, x.configuration, x.horizon, x.factor) for x in s.slices["exp1"]} \
         == {(c, g, h, f) for c in ("mpc", "pmpc") for g in ("standard", "standard-angled",
@@ -38,6 +39,12 @@ def test_the_pre_registered_set_and_thresholds_load_and_say_why():
     assert {x.controller for x in rig} == {"mpc", "pmpc", "lqr"}
     assert {x.noise_seed for x in rig} == {0, 1, 2} and all(x.markers == 4 for x in rig)
     assert sum(x.task == "reference" for x in rig) == 9
+    # the rig is the drawn plant and the controller's nominal model, the eight's too
+    assert all(("plant_uncertainty", "lab") in x.settings and ("friction", "lab-wam")
+               in x.settings for x in rig)  # fmt: skip
+    mismatch = s.slices["mismatch"]
+    assert sum(("friction", "none") in x.settings for x in mismatch) == 9
+    assert sum(x.plant_pendulum_mass == 0.6 for x in mismatch) == 9
     assert len(s.specs()) == len({x.key for x in s.specs()})  # each run once
     assert all(x.strategy == "baseline" for x in s.specs(["exp1"], "baseline"))
     t = load_thresholds()
