@@ -12,6 +12,7 @@ from pacro.control import (
     ActivationModelLogBarrier,
     ActuationModelSelection,
     CircleTask,
+    FigureEightTask,
     LogBarrier,
     MpcSettings,
     RunConfig,
@@ -552,3 +553,15 @@ def test_torque_smoothness_metrics():
     assert len(summary["torque_rate_nm"]) == 4 and len(summary["torque_saturation"]) == 4
     expected = np.abs(np.diff(result.record.tau, axis=0)).mean(axis=0)
     assert np.allclose(summary["torque_rate_nm"], expected)
+
+
+@pytest.mark.parametrize("task", [CircleTask(0.1, 1, "xz"), FigureEightTask(0.1, 1, "xz")])
+def test_a_path_ends_without_a_torque_burst(task):
+    # The horizon sees the path go on beyond the run's end; held there, PMPC asked for a stop
+    # within one horizon (J2 at 96 % of its limit in the last 0.2 s of this circle).
+    r = run(task, RunConfig(controller="pmpc", duration=2.0))
+    t, limits = r.record.t, np.array(r.torque_limits)
+    last = t >= t[-1] - 0.5
+    assert not r.fell
+    assert (np.abs(r.record.tau[last]) / limits).max() < 0.5
+    assert r.preplan.tip.t[-1] > t[-1]  # the plan goes on beyond the run

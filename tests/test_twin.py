@@ -1,11 +1,26 @@
-"""The twin of the lab's rig: pacro's plan of the lab's eight beside the lab's logged one."""
+"""The twin of the lab's rig: the lab's plan, the twin's runs, figures, calibration, commands."""
+
+import math
 
 import numpy as np
 import pytest
+from click.testing import CliRunner
 
-from pacro.exceptions import LogFileError
+from pacro.cli import main
+from pacro.exceptions import LogFileError, UnknownNameError
+from pacro.experiments.twin import (
+    CALIBRATION_LATENCIES,
+    CALIBRATION_MARKER_NOISES,
+    TwinUnknowns,
+    calibration_grid,
+    twin_ablation_grid,
+    twin_grid,
+    twin_spec,
+)
 from pacro.logs import EXAMPLES
 from pacro.twin import compare_plans, lab_eight_plan, read_lab_plan
+from pacro.twin.calibrate import score
+from pacro.twin.statistics import FIGURES, RunFigures, compare, log_statistics
 
 
 def test_pacros_plan_of_the_eight_is_the_labs_within_15_percent():
@@ -33,3 +48,61 @@ def test_the_comparison_and_the_reader_check_what_they_read(tmp_path):
         read_lab_plan(tmp_path / "missing.npy")
     lab = read_lab_plan(EXAMPLES["eight"].plan)
     assert lab[0, 0] == pytest.approx(-np.load(EXAMPLES["eight"].plan)[0, 0])  # J1 flipped
+
+
+# -- the twin's runs, figures, calibration and commands -----------------------------------------
+
+
+def test_a_twin_run_is_the_lab_rig_with_its_pendulum_posture_and_estimator():
+    spec = twin_spec("hold", "lab-lqr", 3, pendulum_latency_s=0.002)
+    config = spec.run_config()
+    assert config.configuration == "lab" and config.controller == "lab-lqr"
+    assert config.model.pendulum_length == 0.4675 and config.model.friction == "lab-wam"
+    assert config.sensing.estimator == "luenberger" and config.sensing.seed == 3
+    assert config.sensing.pendulum_latency_s == 0.002 and config.plant.uncertainty == "lab"
+    assert twin_spec("eight", "pmpc", 0).run_config().sensing.estimator == "ekf"
+    assert len(twin_grid(2, ("lab-lqr", "pmpc"))) == 8
+    grid = calibration_grid(2)
+    assert len(grid) == len(CALIBRATION_LATENCIES) * len(CALIBRATION_MARKER_NOISES)
+    assert all(len(v) == 2 for v in grid.values())
+    ablations = twin_ablation_grid(1, TwinUnknowns(0.002, 0.001))
+    exact = ablations["exact state"][0].run_config()
+    assert exact.sensing.exact and exact.plant.uncertainty == "lab"
+    assert ablations["plant = the controller's model"][0].run_config().plant.uncertainty == \
+        "none"  # fmt: skip
+    with pytest.raises(UnknownNameError, match="hold, eight"):
+        twin_spec("wave", "pmpc", 0)
+    with pytest.raises(UnknownNameError, match="lab-lqr"):
+        twin_spec("hold", "ppmc", 0)
+
+
+def test_the_real_logs_figures_are_the_known_ones():
+    hold = log_statistics("hold").values
+    assert hold["tip_error_m"] == pytest.approx(5.03e-2, rel=0.01)
+    assert hold["corr_j1_j3"] == pytest.approx(0.91, abs=0.01)
+    assert hold["joint_std_j3_rad"] == pytest.approx(0.062, rel=0.02)
+    assert 0.55 < 1 - hold["j1_moving_share"] < 0.65  # J1 sticks 60 % of the hold
+    eight = log_statistics("eight").values
+    assert eight["tip_error_m"] == pytest.approx(3.09e-2, rel=0.01)
+    assert [round(eight[f"dtau_j{j}_nm"], 2) for j in range(1, 5)] == [0.63, 0.83, 0.23, 0.34]
+
+
+def test_comparison_and_score_measure_the_distance_to_the_real_run():
+    real = RunFigures(dict.fromkeys(FIGURES, 1.0) | {"corr_j1_j3": 0.9}, False, 40.0)
+    same = compare(real, [real, real])
+    assert same["matches"].all() and score(real, [real]) == 0.0
+    double = RunFigures({k: 2.0 * v for k, v in real.values.items()} | {"corr_j1_j3": 0.9},
+                        False, 40.0)  # fmt: skip
+    assert compare(real, [double])["matches"].all()  # a factor 2 is the edge, still in
+    assert score(real, [double]) == pytest.approx(math.log(2) * (len(FIGURES) - 1)
+                                                  / len(FIGURES))  # fmt: skip
+    far = RunFigures(real.values | {"tip_error_m": 2.01, "corr_j1_j3": 0.7}, False, 40.0)
+    t = compare(real, [far]).set_index("figure")["matches"]
+    assert not t["tip error [m]"] and not t["J1/J3 correlation [-]"]
+
+
+def test_the_commands_refuse_unknown_names(tmp_path):
+    r = CliRunner().invoke(main, ["twin", "--out", str(tmp_path / "t"), "--controller", "foo"])
+    assert r.exit_code == 2 and "lab-lqr" in r.output and not (tmp_path / "t").exists()
+    r = CliRunner().invoke(main, ["sweep", "twin", "--out", str(tmp_path / "s"), "--task", "x"])
+    assert r.exit_code == 2 and "hold" in r.output and not (tmp_path / "s").exists()

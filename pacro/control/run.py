@@ -385,15 +385,20 @@ def prepare(task: Task, config: RunConfig | RunSettings | None = None,
     x0 = np.concatenate([q0, np.zeros(pin_model.nv)])
     limits = np.array(params.torque_limits)
     factory = ProblemFactory(pin_model, x0, limits, mpc.problem)
-    target = task.build(factory.tip_position(x0), settings.duration, sim_dt)
-    check_reach(pin_model, target.t, target.p)
+    tip0 = factory.tip_position(x0)
+    target = task.build(tip0, settings.duration, sim_dt)
+    # A path goes on beyond the run's end for what the horizon sees there (two horizons, so
+    # the plan's own end lies beyond it too): held, it asked for a stop within one horizon.
+    reference = task.build(tip0, settings.duration, sim_dt, 2.0 * mpc.lookahead) if \
+        task.kind == "path" else target  # fmt: skip
+    check_reach(pin_model, reference.t, reference.p)
     plan = None
     if uses_plan(settings.controller):
         plan_factory = ProblemFactory(pin_model, x0, limits, settings.preplan_problem)
-        plan = preplan(plan_factory, target, settings.preplan)
+        plan = preplan(plan_factory, reference, settings.preplan)
         log.info("preplan: %d FDDP iterations in %.2f s", plan.iterations, plan.solve_time)
     controller = get_controller(settings.controller).build(ControllerInputs(
-        factory, target, mpc, plan, settings.preplan, limits))  # fmt: skip
+        factory, reference, mpc, plan, settings.preplan, limits))  # fmt: skip
     return PreparedRun(settings, params, plant_params, pin_model, mj_model, q0, target,
                        controller, plan)  # fmt: skip
 

@@ -41,8 +41,9 @@ def save_run(result: RunLike, out_dir: str | Path, plots: bool = True,
     if rec.push_force is not None and np.any(rec.push_force):
         arrays["push_force"] = rec.push_force
     if result.preplan is not None:
-        arrays["preplan_tip"] = result.preplan.tip.p
-        arrays["preplan_angle_deg"] = result.preplan.angle_deg
+        n = rec.t.size  # the run's rows (a path's plan goes on beyond them)
+        arrays["preplan_tip"] = result.preplan.tip.p[:n]
+        arrays["preplan_angle_deg"] = result.preplan.angle_deg[:n]
     write_arrays(written[1], arrays)
     if plots and rec.t.size:
         from .plots import plot_run

@@ -30,8 +30,9 @@ class SetpointTask:
     def __post_init__(self) -> None:
         tr.setpoint(np.zeros(3), self.direction, self.distance, self.orientation, 0.004, 0.002)
 
-    def build(self, p0: np.ndarray, duration: float, dt: float) -> tr.Trajectory:
-        """The target trajectory from the initial tip position ``p0``."""
+    def build(self, p0: np.ndarray, duration: float, dt: float, lookahead: float = 0.0
+              ) -> tr.Trajectory:  # fmt: skip
+        """The target from the initial tip ``p0`` (held beyond the end: ``lookahead`` unused)."""
         return tr.setpoint(p0, self.direction, self.distance, self.orientation, duration, dt)
 
 
@@ -55,9 +56,11 @@ class CircleTask:
     def __post_init__(self) -> None:
         tr.circle(np.zeros(3), self.radius, self.omega, 0.004, 0.002, self.plane)
 
-    def build(self, p0: np.ndarray, duration: float, dt: float) -> tr.Trajectory:
-        """The target trajectory from the initial tip position ``p0``."""
-        return tr.circle(p0, self.radius, self.omega, duration, dt, self.plane, self.ramp_time)
+    def build(self, p0: np.ndarray, duration: float, dt: float, lookahead: float = 0.0
+              ) -> tr.Trajectory:  # fmt: skip
+        """The target from the initial tip ``p0``, going on ``lookahead`` s beyond the end."""
+        return tr.circle(p0, self.radius, self.omega, duration, dt, self.plane, self.ramp_time,
+                         lookahead)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -82,10 +85,11 @@ class SpiralTask:
     def __post_init__(self) -> None:
         tr.spiral(np.zeros(3), self.radius, self.height, self.omega, 0.004, 0.002, self.plane)
 
-    def build(self, p0: np.ndarray, duration: float, dt: float) -> tr.Trajectory:
-        """The target trajectory from the initial tip position ``p0``."""
+    def build(self, p0: np.ndarray, duration: float, dt: float, lookahead: float = 0.0
+              ) -> tr.Trajectory:  # fmt: skip
+        """The target from the initial tip ``p0``, going on ``lookahead`` s beyond the end."""
         return tr.spiral(p0, self.radius, self.height, self.omega, duration, dt, self.plane,
-                         self.ramp_time)  # fmt: skip
+                         self.ramp_time, lookahead)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -108,10 +112,11 @@ class FigureEightTask:
     def __post_init__(self) -> None:
         tr.figure_eight(np.zeros(3), self.radius, self.omega, 0.004, 0.002, self.plane)
 
-    def build(self, p0: np.ndarray, duration: float, dt: float) -> tr.Trajectory:
-        """The target trajectory from the initial tip position ``p0``."""
+    def build(self, p0: np.ndarray, duration: float, dt: float, lookahead: float = 0.0
+              ) -> tr.Trajectory:  # fmt: skip
+        """The target from the initial tip ``p0``, going on ``lookahead`` s beyond the end."""
         return tr.figure_eight(p0, self.radius, self.omega, duration, dt, self.plane,
-                               self.ramp_time)  # fmt: skip
+                               self.ramp_time, lookahead)  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -140,8 +145,13 @@ class FileTask:
         if not (isinstance(self.loops, int) and self.loops >= 1):
             raise ParameterError("loops", self.loops, "an integer >= 1")
 
-    def build(self, p0: np.ndarray, duration: float | None, dt: float) -> tr.Trajectory:
-        """The trajectory read from the file, resampled to ``dt`` (``duration`` is the file's)."""
+    def build(self, p0: np.ndarray, duration: float | None, dt: float, lookahead: float = 0.0
+              ) -> tr.Trajectory:  # fmt: skip
+        """The trajectory read from the file, resampled to ``dt``.
+
+        ``duration`` is the file's; nothing is known beyond its end, where it is held
+        (``lookahead`` unused).
+        """
         if self.format == "rows":
             return tr.load_trajectory(Path(self.path), p0 if self.relative else None, dt)
         t_in, offsets = load_reference(self.path, self.format, self.loops)

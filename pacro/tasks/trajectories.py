@@ -115,10 +115,17 @@ def _check_shape(radius: float, omega: int) -> None:
         raise ParameterError("omega", omega, "a non-zero integer (revolutions; sign = direction)")
 
 
-def _planar(radius: float, omega: int, duration: float, dt: float, plane: str):
-    """Validated grid, phase omega * 2 pi t / duration, zero offsets and the plane's axes."""
+def _planar(radius: float, omega: int, duration: float, dt: float, plane: str,
+            lookahead: float = 0.0):  # fmt: skip
+    """Validated grid, phase omega * 2 pi t / duration, zero offsets and the plane's axes.
+
+    The grid runs ``lookahead`` seconds beyond ``duration``, the motion going on at its speed.
+    """
     _check_shape(radius, omega)
-    t = _grid(duration, dt)
+    if not (is_finite(lookahead) and lookahead >= 0):
+        raise ParameterError("lookahead", lookahead, "a finite number >= 0 [s]")
+    _grid(duration, dt)  # the run's own grid must be valid
+    t = _grid(duration + lookahead, dt)
     axes = _plane_axes(plane)
     return t, omega * 2.0 * np.pi * t / duration, np.zeros((t.size, 3)), axes
 
@@ -167,13 +174,15 @@ def circle(
     dt: float = 0.002,
     plane: str = "xz",
     ramp_time: float = 0.0,
+    lookahead: float = 0.0,
 ) -> Trajectory:
     """|omega| revolutions in ``duration``, starting at the lowest point, which is ``p0``.
 
     The offset is ``r (sin(omega theta), 1 - cos(omega theta))`` in the plane's two axes, with
-    ``theta = 2 pi t / duration``; the sign of ``omega`` sets the direction.
+    ``theta = 2 pi t / duration``; the sign of ``omega`` sets the direction. ``lookahead``
+    [s] goes on beyond the end (what a controller's horizon sees there).
     """
-    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane)
+    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane, lookahead)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = radius * (1.0 - np.cos(phase))
     offset *= _ramp(t, ramp_time)[:, None]
@@ -189,15 +198,16 @@ def spiral(
     dt: float = 0.002,
     plane: str = "xy",
     ramp_time: float = 0.0,
+    lookahead: float = 0.0,
 ) -> Trajectory:
     """|omega| revolutions in the plane while the height rises to ``height`` and returns.
 
     The height rises linearly over the first half and returns over the second; the trajectory
-    starts at ``p0``.
+    starts at ``p0``. ``lookahead`` [s] goes on beyond the end.
     """
     if not is_finite(height):
         raise ParameterError("height", height, "a finite number [m]")
-    t, phase, offset, (a, b, n) = _planar(radius, omega, duration, dt, plane)
+    t, phase, offset, (a, b, n) = _planar(radius, omega, duration, dt, plane, lookahead)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = radius * (np.cos(phase) - 1.0)
     half = duration / 2.0
@@ -215,9 +225,13 @@ def figure_eight(
     dt: float = 0.002,
     plane: str = "xz",
     ramp_time: float = 0.0,
+    lookahead: float = 0.0,
 ) -> Trajectory:
-    """A lemniscate of Gerono through ``p0``: (r sin(w theta), r/2 sin(2 w theta))."""
-    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane)
+    """A lemniscate of Gerono through ``p0``: (r sin(w theta), r/2 sin(2 w theta)).
+
+    ``lookahead`` [s] goes on beyond the end.
+    """
+    t, phase, offset, (a, b, _) = _planar(radius, omega, duration, dt, plane, lookahead)
     offset[:, a] = radius * np.sin(phase)
     offset[:, b] = 0.5 * radius * np.sin(2.0 * phase)
     offset *= _ramp(t, ramp_time)[:, None]
