@@ -85,3 +85,16 @@ def test_the_cli_takes_drawn_and_refuses_nonsense(tmp_path):
                                       "--show-settings"])  # fmt: skip
     mpc = json.loads(fixed.output)["settings"]["mpc"]
     assert mpc["compute_delay"] == 2 and not mpc["measured_delay"]  # the option given wins
+
+
+def test_a_store_with_fixed_and_drawn_delays_writes_its_tables(tmp_path):
+    from pacro.experiments import ResultStore, RunSpec
+    from pacro.experiments.record import failed_record
+
+    store = ResultStore(tmp_path / "s")
+    for delay in (1, "drawn"):
+        spec = RunSpec(direction="x", distance=0.1, orientation=-1, compute_delay=delay)
+        store.write(failed_record(spec, "test", 0.0, 0.5))
+    frame = store.load()
+    assert sorted(frame["compute_delay"]) == ["1", "drawn"]
+    assert all(p.is_file() for p in store.write_tables(frame))  # parquet: one type a column

@@ -181,6 +181,8 @@ class ResultStore:
         # table column holds one type ("" where a run sets nothing beyond its fields).
         frame["settings"] = [json.dumps(list(map(list, v))) if len(v) else "" for v in
                              frame["settings"]]  # fmt: skip
+        if "compute_delay" in frame.columns:  # steps or a mode's name: one type, as text
+            frame["compute_delay"] = frame["compute_delay"].astype(str)
         first = [c for c in FIRST_COLUMNS if c in frame.columns]
         frame = frame[first + sorted(c for c in frame.columns if c not in first)]
         order = [c for c in ("task", "controller", "strategy", "preset", "configuration",
