@@ -72,10 +72,23 @@ def sim_commands(params: Path) -> dict[tuple[str, str], str]:
     return cmds
 
 
+def _same_code(folder: Path) -> bool:
+    """The folder's run was made by this code (a preset's meaning changes with the code)."""
+    from pacro._provenance import provenance
+
+    here = provenance()
+    try:
+        made = json.loads((folder / "summary.json").read_text())["provenance"]
+    except (OSError, ValueError, KeyError):
+        return False
+    return not here["git_dirty"] and made.get("fingerprint") == here["fingerprint"]
+
+
 def run_sim(cmd: str, folder: Path) -> dict:
-    made_by = folder / "command.txt"  # a folder is reused only for the command that made it
+    # A folder is reused only for the command that made it, at this code version.
+    made_by = folder / "command.txt"
     fresh = (folder / "summary.json").is_file() and made_by.is_file() and \
-        made_by.read_text() == cmd  # fmt: skip
+        made_by.read_text() == cmd and _same_code(folder)  # fmt: skip
     if not fresh:
         args = shlex.split(cmd) + ["--out", str(folder), "--no-plots"]
         done = subprocess.run(args, cwd=ROOT, stdout=subprocess.DEVNULL)
