@@ -106,3 +106,18 @@ def test_the_commands_refuse_unknown_names(tmp_path):
     assert r.exit_code == 2 and "lab-lqr" in r.output and not (tmp_path / "t").exists()
     r = CliRunner().invoke(main, ["sweep", "twin", "--out", str(tmp_path / "s"), "--task", "x"])
     assert r.exit_code == 2 and "hold" in r.output and not (tmp_path / "s").exists()
+
+
+def test_the_survival_grid_gives_each_seed_one_thing_the_controller_does_not_know():
+    from pacro.experiments.survive import STRESS_CASES, stress_case, survival_grid, survival_spec
+
+    grid = survival_grid()
+    assert len(grid) == len({s.key for s in grid}) == 300  # 20 plants x 5 tasks x 3
+    assert {stress_case(s) for s in range(20)} == set(STRESS_CASES)
+    unmodelled = survival_spec("hold", "pmpc", 3).run_config()  # 1.5x, absent from the model
+    assert unmodelled.model.friction == "none" and unmodelled.plant.armature == 0.45
+    eight = survival_spec("eight", "lqr", 0).run_config()
+    assert eight.configuration == "lab" and eight.model.pendulum_length == 0.4675
+    assert survival_spec("headline", "mpc", 8).run_config().sensing.marker_noise == 0.005
+    with pytest.raises(UnknownNameError):
+        survival_spec("hold", "lab-lqr", 0)

@@ -306,6 +306,29 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
     _run(specs, o)
 
 
+@sweep.command("survive")
+@click.option("--plants", type=click.IntRange(min=1), default=20, show_default=True,
+              help="Sampled plants (seeds); each seed takes one stress case in turn.")
+@click.option("--controller", "controllers", default="pmpc,mpc,lqr", show_default=True,
+              help="List of pmpc, mpc, lqr.")
+@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
+              help="Results folder (a rerun resumes it).")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Local processes, one run each, pinned [default: cores].")
+@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
+@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
+@click.option("--allow-mixed", is_flag=True,
+              help="Add records to a folder that holds records of another code version.")
+@click.option("--save-runs", is_flag=True, help="Also keep each run's folder (runs/KEY).")
+@click.option("--progress/--no-progress", default=True, show_default=True)
+@_handle_errors
+def sweep_survive(plants: int, controllers: str, **o: Any) -> None:
+    """The rig's tasks and the lab's eight by pacro's controllers, one stress case per seed."""
+    from ..experiments.survive import SURVIVAL_CONTROLLERS, survival_grid
+
+    _run(survival_grid(plants, _choices(controllers, "--controller", SURVIVAL_CONTROLLERS)), o)
+
+
 @sweep.command("twin")
 @click.option("--plants", type=click.IntRange(min=1), default=10, show_default=True,
               help="Sampled plants (seeds 0, 1, ...) per task and controller.")
