@@ -78,9 +78,12 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
     controllers, strategies = names_of("control", "CONTROLLERS"), names_of("control", "STRATEGIES")
     formulations = names_of("control", "PMPC_FORMULATIONS")
     opts = [
+        # The grids' default: pacro's controllers (the lab's LQR as it ran has its own sweep,
+        # pacro twin).
         click.option("--controller", "controllers", cls=LazyOption,
-                     default=lambda: ",".join(reversed(controllers())), show_default=True,
-                     help=lambda: f"List of {', '.join(controllers())}."),
+                     default=lambda: ",".join(reversed([c for c in controllers()
+                                                        if c != "lab-lqr"])),
+                     show_default=True, help=lambda: f"List of {', '.join(controllers())}."),
         click.option("--config", "configurations", default=",".join(REPORT_CONFIGURATIONS),
                      show_default=True, help="List of initial configurations."),
         click.option("--strategy", "strategies", cls=LazyOption, default="fast",
@@ -97,24 +100,40 @@ def _common(func: Callable[..., Any]) -> Callable[..., Any]:
                           "(seeds 0..K-1; 0: once, exact state)."),
         click.option("--duration", type=click.FloatRange(min=0, min_open=True), default=6.0,
                      show_default=True, help="Simulated time of each run [s]."),
-        click.option("--out", "out_dir", required=True,
-                     type=click.Path(file_okay=False, path_type=Path),
-                     help="Results folder (a rerun resumes it)."),
-        click.option("--workers", type=click.IntRange(min=1), default=None,
-                     help="Local processes, one run each, pinned [default: cores]."),
-        click.option("--scheduler", default=None,
-                     help="Dask scheduler address (e.g. tcp://host:8786) instead of local."),
-        click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed."),
-        click.option("--allow-mixed", is_flag=True,
-                     help="Add records to a folder that holds records of another code version."),
-        click.option("--save-runs", is_flag=True,
-                     help="Also keep each run's folder (runs/KEY) with a page the report links."),
-        click.option("--progress/--no-progress", default=True, show_default=True,
-                     help="Progress bar on stderr."),
     ]  # fmt: skip
+    func = execution_options()(func)  # listed after the grid's own options
     for opt in reversed(opts):
         func = opt(func)
     return func
+
+
+def execution_options(save_runs: bool = True) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
+    """The options of a command that runs a sweep: where, on what, resuming how."""
+
+    def wrap(func: Callable[..., Any]) -> Callable[..., Any]:
+        opts = [
+            click.option("--out", "out_dir", required=True,
+                         type=click.Path(file_okay=False, path_type=Path),
+                         help="Results folder (a rerun resumes it)."),
+            click.option("--workers", type=click.IntRange(min=1), default=None,
+                         help="Local processes, one run each, pinned [default: cores]."),
+            click.option("--scheduler", default=None,
+                         help="Dask scheduler address (e.g. tcp://host:8786) instead of local."),
+            click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed."),
+            click.option("--allow-mixed", is_flag=True, help="Add records to a folder that "
+                                                             "holds records of another code "
+                                                             "version."),
+            *([click.option("--save-runs", is_flag=True,
+                            help="Also keep each run's folder (runs/KEY) with a page the "
+                                 "report links.")] if save_runs else []),
+            click.option("--progress/--no-progress", default=True, show_default=True,
+                         help="Progress bar on stderr."),
+        ]  # fmt: skip
+        for opt in reversed(opts):
+            func = opt(func)
+        return func
+
+    return wrap
 
 
 def _common_lists(o: dict[str, Any]) -> dict[str, Any]:
@@ -311,16 +330,7 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
               help="Sampled plants (seeds); each seed takes one stress case in turn.")
 @click.option("--controller", "controllers", default="pmpc,mpc,lqr", show_default=True,
               help="List of pmpc, mpc, lqr.")
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Results folder (a rerun resumes it).")
-@click.option("--workers", type=click.IntRange(min=1), default=None,
-              help="Local processes, one run each, pinned [default: cores].")
-@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
-@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
-@click.option("--allow-mixed", is_flag=True,
-              help="Add records to a folder that holds records of another code version.")
-@click.option("--save-runs", is_flag=True, help="Also keep each run's folder (runs/KEY).")
-@click.option("--progress/--no-progress", default=True, show_default=True)
+@execution_options()
 @_handle_errors
 def sweep_survive(plants: int, controllers: str, **o: Any) -> None:
     """The rig's tasks and the lab's eight by pacro's controllers, one stress case per seed."""
@@ -339,15 +349,7 @@ def sweep_survive(plants: int, controllers: str, **o: Any) -> None:
 @click.option("--ablations", type=click.IntRange(min=0), default=3, show_default=True,
               help="Seeds of the lab's controller on the hold without one thing at a time "
                    "(exact state, no latency, the EKF, no joint friction, no draw; 0: none).")
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Results folder (a rerun resumes it).")
-@click.option("--workers", type=click.IntRange(min=1), default=None,
-              help="Local processes, one run each, pinned [default: cores].")
-@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
-@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
-@click.option("--allow-mixed", is_flag=True,
-              help="Add records to a folder that holds records of another code version.")
-@click.option("--progress/--no-progress", default=True, show_default=True)
+@execution_options(save_runs=False)
 @_handle_errors
 def sweep_twin(plants: int, controllers: str, tasks: str, ablations: int, **o: Any) -> None:
     """The lab's real tasks under the rig, one sampled plant per seed (pacro twin reads it)."""
@@ -370,16 +372,7 @@ def sweep_twin(plants: int, controllers: str, tasks: str, ablations: int, **o: A
               help="Noise seeds of the latency and delay scans.")
 @click.option("--controller", "controllers", default="mpc,pmpc,lqr", show_default=True,
               help="List of mpc, pmpc, lqr.")
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Results folder (a rerun resumes it).")
-@click.option("--workers", type=click.IntRange(min=1), default=None,
-              help="Local processes, one run each, pinned [default: cores].")
-@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
-@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
-@click.option("--allow-mixed", is_flag=True,
-              help="Add records to a folder that holds records of another code version.")
-@click.option("--save-runs", is_flag=True, help="Also keep each run's folder (runs/KEY).")
-@click.option("--progress/--no-progress", default=True, show_default=True)
+@execution_options()
 @_handle_errors
 def sweep_rig(seeds: int, controllers: str, **o: Any) -> None:
     """The lab rig's conditions: latency and computation delay scans, experiment 1 at H 20 f 4."""

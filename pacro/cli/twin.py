@@ -8,11 +8,10 @@ from typing import Any
 import click
 
 from ._errors import _handle_errors
+from .sweep import execution_options
 
 
 @click.command("twin")
-@click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False, path_type=Path),
-              help="Results folder (a rerun resumes it); its README.md is the page.")
 @click.option("--plants", type=click.IntRange(min=1), default=10, show_default=True,
               help="Sampled plants (seeds) of the validation and the predictions.")
 @click.option("--calibration-seeds", type=click.IntRange(min=1), default=3, show_default=True,
@@ -21,13 +20,7 @@ from ._errors import _handle_errors
               show_default=True, help="List of lab-lqr (the validation), pmpc, mpc, lqr.")
 @click.option("--page", "page_file", type=click.Path(dir_okay=False, path_type=Path),
               default=None, help="Write the page here instead of OUT/README.md.")
-@click.option("--workers", type=click.IntRange(min=1), default=None,
-              help="Local processes, one run each, pinned [default: cores].")
-@click.option("--scheduler", default=None, help="Dask scheduler address instead of local.")
-@click.option("--retry-failed", is_flag=True, help="Rerun runs recorded as failed.")
-@click.option("--allow-mixed", is_flag=True,
-              help="Add records to a folder that holds records of another code version.")
-@click.option("--progress/--no-progress", default=True, show_default=True)
+@execution_options(save_runs=False)
 @_handle_errors
 def twin_command(plants: int, calibration_seeds: int, controllers: str, page_file: Path | None,
                  **o: Any) -> None:  # fmt: skip
