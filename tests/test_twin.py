@@ -121,3 +121,19 @@ def test_the_survival_grid_gives_each_seed_one_thing_the_controller_does_not_kno
     assert survival_spec("headline", "mpc", 8).run_config().sensing.marker_noise == 0.005
     with pytest.raises(UnknownNameError):
         survival_spec("hold", "lab-lqr", 0)
+
+
+def test_the_survival_page_counts_failures_per_case_and_judges_the_goals():
+    import pandas as pd
+
+    from pacro.experiments.survive_page import survival_page
+
+    rows = [{"task": "setpoint", "distance": 0.0, "controller": "pmpc", "noise_seed": s,
+             "outcome": "fell" if s == 1 else "balanced", "run_position_error_m": 3e-3,
+             "position_error_m": 3e-3, "provenance.git_commit": "abcdef12"}
+            for s in range(3)]  # fmt: skip
+    page = survival_page(pd.DataFrame(rows), ["pacro sweep survive --out x"])
+    assert "| the drawn plant | 0 of 1 | - | - |" in page
+    assert "| rotor inertia unmodelled (the draw's, 1x) | 1 of 1 |" in page
+    assert "| pmpc: no fall or crash on any plant and task | 1 of 3 failed | not met |" in page
+    assert "1 of 3 holds fail | not met" in page

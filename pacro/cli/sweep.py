@@ -334,9 +334,14 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
 @_handle_errors
 def sweep_survive(plants: int, controllers: str, **o: Any) -> None:
     """The rig's tasks and the lab's eight by pacro's controllers, one stress case per seed."""
+    from ..experiments import ResultStore
     from ..experiments.survive import SURVIVAL_CONTROLLERS, survival_grid
+    from ..experiments.survive_page import write_survival_page
 
     _run(survival_grid(plants, _choices(controllers, "--controller", SURVIVAL_CONTROLLERS)), o)
+    page = write_survival_page(ResultStore(o["out_dir"]))
+    if page is not None:
+        click.echo(f"wrote {page}")
 
 
 @sweep.command("twin")

@@ -1,0 +1,97 @@
+"""The survival sweep's page: which stress cases each controller survives, and how well.
+
+Per stress case (:data:`~pacro.experiments.survive.STRESS_CASES`) and controller: the runs that
+failed (fell or crashed) of all, over the rig's four tasks and the lab's eight, and the hold's
+whole-run tip error against issue 33's goal (at most 5e-3 m).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+
+from .._io import write_atomic
+from .rates import wilson
+from .store import ResultStore
+from .survive import STRESS_CASES, SURVIVAL_CONTROLLERS, stress_case
+
+HOLD_GOAL_M = 5e-3
+"""Issue 33: the hold's whole-run tip error under each stress case [m]."""
+
+
+def _task(row: pd.Series) -> str:
+    if row["task"] == "reference":
+        return "eight"
+    if row["task"] == "setpoint":
+        return "hold" if float(row["distance"]) == 0.0 else "headline"
+    return str(row["task"])
+
+
+def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
+    """The page of a survival sweep's records."""
+    if frame.empty:
+        return "# Survival sweep\n\nNo records yet.\n"
+    frame = frame.assign(case=[stress_case(int(s)) for s in frame["noise_seed"]],
+                         name=frame.apply(_task, axis=1),
+                         failed=~frame["outcome"].isin(("balanced", "missed")))  # fmt: skip
+    commits = sorted({str(c)[:8] for c in frame.get("provenance.git_commit", [])})
+    lines = ["# Survival sweep: what the real arm may be, and the controller does not know", "",
+             "Under `--rig lab` (the plant drawn per seed around the identified arm), each seed "
+             "with one stress case in turn; the rig's four tasks and the lab's eight. "
+             f"{len(frame)} runs, code version {', '.join(commits) or '-'}.", "",
+             "Made by:", "", "```bash", *commands, "```", "",
+             "## Failed runs (fell or crashed) per stress case", "",
+             "| stress case | " + " | ".join(SURVIVAL_CONTROLLERS) + " |",
+             "|---|" + "---|" * len(SURVIVAL_CONTROLLERS)]  # fmt: skip
+    for case in STRESS_CASES:
+        cells = []
+        for c in SURVIVAL_CONTROLLERS:
+            part = frame[(frame["case"] == case) & (frame["controller"] == c)]
+            k, n = int(part["failed"].sum()), len(part)
+            cells.append(f"{k} of {n}" if n else "-")
+        lines.append(f"| {case} | " + " | ".join(cells) + " |")
+    lines += ["", "## Per controller and task", "", "| controller | task | failed | P(fail) 95 % "
+              "| tip error, median of the balanced [m] |", "|---|---|---|---|---|"]
+    for c in SURVIVAL_CONTROLLERS:
+        for name in ("hold", "headline", "circle", "spiral", "eight"):
+            part = frame[(frame["controller"] == c) & (frame["name"] == name)]
+            if part.empty:
+                continue
+            k, n = int(part["failed"].sum()), len(part)
+            lo, hi = wilson(k, n)
+            column = "run_position_error_m" if name == "hold" else "position_error_m"
+            ok = part[~part["failed"]][column].astype(float)
+            med = f"{np.median(ok):.3g}" if len(ok) else "-"
+            lines.append(f"| {c} | {name} | {k} of {n} | [{lo:.2f}, {hi:.2f}] | {med} |")
+    lines += ["", "## Goals (issue 33, item 5)", "", "| goal | measured | verdict |",
+              "|---|---|---|"]
+    total = frame.groupby("controller")["failed"].agg(["sum", "count"])
+    for c in SURVIVAL_CONTROLLERS:
+        if c in total.index:
+            k, n = int(total.loc[c, "sum"]), int(total.loc[c, "count"])
+            lines.append(f"| {c}: no fall or crash on any plant and task | {k} of {n} failed | "
+                         f"{'met' if k == 0 else 'not met'} |")
+        hold = frame[(frame["controller"] == c) & (frame["name"] == "hold")]
+        if not hold.empty:
+            worst = float(hold["run_position_error_m"].astype(float)
+                          .where(~hold["failed"], np.inf).max())  # fmt: skip
+            verdict = "met" if worst <= HOLD_GOAL_M else "not met"
+            measured = f"worst {worst:.3g} m" if np.isfinite(worst) else \
+                f"{int(hold['failed'].sum())} of {len(hold)} holds fail"  # fmt: skip
+            lines.append(f"| {c}: hold tip error <= 5e-3 m under every stress case | "
+                         f"{measured} | {verdict} |")
+    return "\n".join(lines) + "\n"
+
+
+def write_survival_page(store: ResultStore) -> Path | None:
+    """Write ``README.md`` of the sweep's folder (``None`` when it holds no records)."""
+    frame = store.load()
+    if frame.empty:
+        return None
+    path = store.root / "README.md"
+    commands = [line for line in (store.root / "commands.txt").read_text().splitlines()
+                if line.strip()] if (store.root / "commands.txt").is_file() else []  # fmt: skip
+    write_atomic(path, survival_page(frame, commands))
+    return path
