@@ -87,8 +87,8 @@ def preset_delay(overrides) -> int | str | None:
     if not mpc:
         return None
     steps, measured = int(mpc.get("compute_delay", 0)), bool(mpc.get("measured_delay", False))
-    text = delay_text(steps, measured, str(mpc.get("delay_source", "wall")))
-    return int(text) if text.isdigit() else text
+    return delay_text(steps, measured, str(mpc.get("delay_source", "wall"))) if measured \
+        else steps  # fmt: skip
 
 
 @cache

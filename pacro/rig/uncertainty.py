@@ -20,15 +20,14 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from pathlib import Path
 
 import mujoco
 import numpy as np
 
 from .._numbers import is_finite
-from .._registry import lookup
-from ..exceptions import ModelFileError, ParameterError
+from ..exceptions import ModelFileError, ParameterError, UnknownNameError
 from ..models.joint_params import JointParams, is_params_file, read_joint_params
 from ..models.options import LAB_JOINTS_FILE
 
@@ -152,12 +151,6 @@ class PlantSample:
         if len(self.base_tilt) != 2 or not all(is_finite(v) for v in self.base_tilt):
             raise ParameterError("base_tilt", self.base_tilt, "two finite angles [rad]")
 
-    @property
-    def joints(self) -> JointParams:
-        """The arm joints' parameters as a :class:`JointParams`."""
-        return JointParams(tuple(self.damping), tuple(self.coulomb), tuple(self.armature),
-                           tuple(self.offset))  # fmt: skip
-
     def text(self) -> str:
         """One line per group, for a run's log and page."""
         def four(v):
@@ -233,26 +226,6 @@ class PlantUncertainty:
                            base_tilt=(tilt * math.cos(axis), tilt * math.sin(axis)),
                            seed=int(seed), source=self.name)  # fmt: skip
 
-    def describe(self) -> list[str]:
-        """The ranges, one line each, for pages and ``--help``."""
-        j = self.joints
-
-        def ivs(v):
-            return "; ".join(f"[{lo:.3g}, {hi:.3g}]" for lo, hi in v)
-        return [f"damping J1..J4 [N m s/rad]: {ivs(j.damping)} ({j.source}, 95 %)",
-                f"Coulomb friction J1..J4 [N m]: {ivs(j.coulomb)}",
-                f"armature J1..J4 [kg m^2]: {ivs(j.armature)}",
-                f"torque offset J1..J4 [N m]: {ivs(j.offset)}",
-                f"pendulum mass: x[{self.pendulum_mass_scale[0]:g}, "
-                f"{self.pendulum_mass_scale[1]:g}] (stated)",
-                f"pendulum COM along the pole: [{self.pendulum_com_shift[0]:g}, "
-                f"{self.pendulum_com_shift[1]:g}] m (stated)",
-                f"hinge damping: [{self.hinge_damping[0]:g}, {self.hinge_damping[1]:g}] N m s/rad, "
-                f"hinge friction [{self.hinge_friction[0]:g}, {self.hinge_friction[1]:g}] N m "
-                "(stated)",
-                f"marker placement: up to {self.marker_offset * 1e3:g} mm (stated)",
-                f"base tilt: up to {math.degrees(self.base_tilt):g} deg (stated)"]  # fmt: skip
-
 
 def lab_uncertainty() -> PlantUncertainty:
     """The lab's WAM (:data:`~pacro.models.options.LAB_JOINTS_FILE` and the stated ranges)."""
@@ -281,7 +254,7 @@ def check_uncertainty_name(value: str | None) -> None:
     if is_params_file(value):
         read_joint_intervals(value)
         return
-    lookup(dict.fromkeys(uncertainty_choices() + ("PARAMS.json",)), "plant uncertainty", value)
+    raise UnknownNameError("plant uncertainty", value, (*uncertainty_choices(), "PARAMS.json"))
 
 
 def get_uncertainty(value: str) -> PlantUncertainty | None:
@@ -300,7 +273,7 @@ class _Ids:
 
     pendulum: int
     hinges: tuple[int, ...]
-    markers: tuple[int, ...] = field(default=())
+    markers: tuple[int, ...]
 
 
 def _ids(m: mujoco.MjModel) -> _Ids:

@@ -21,7 +21,9 @@ from .._io import write_atomic
 from ..experiments.rates import wilson
 from ..experiments.store import ResultStore
 from ..experiments.twin import TWIN_ABLATIONS, TwinUnknowns, twin_ablation_grid, twin_spec
+from ..logs import EXAMPLES
 from .calibrate import candidates
+from .plan import compare_plans, lab_eight_plan, read_lab_plan
 from .statistics import FIGURES, compare, log_statistics, run_statistics
 
 HOLD_GOAL_M, EIGHT_GOAL_M = 5.0e-3, 3.1e-3
@@ -154,6 +156,19 @@ def twin_page(root: str | Path, plants: int, command: str = "", calibration_seed
             lines.append(f"| {name} | {ok} of {len(recs)} | {t:.1f} | {e:.3g} |")
         lines += ["", "Variants: " + "; ".join(f"{k}: `{v}`" for k, v in
                                                 TWIN_ABLATIONS.items()) + ".", ""]  # fmt: skip
+    # -- the lab's plan -----------------------------------------------------------------------
+    plan = compare_plans(lab_eight_plan().us, read_lab_plan(EXAMPLES["eight"].plan))
+    lines += ["## The lab's LQR plan of the eight", "",
+              "pacro's plan of the lab's eight (`--controller lab-lqr`: the lab's weights, the "
+              "rig's pendulum, the real log's first sample, the reference played 6 times) "
+              "against the plan the lab logged on the real arm (`solver_results.npy`), node by "
+              f"node over {plan.nodes} nodes: RMS torque difference "
+              f"{plan.rms_difference_nm:.3g} N m, {100 * plan.ratio:.1f} % of the logged plan's "
+              f"RMS torque {plan.rms_theirs_nm:.3g} N m (per joint J1..J4: "
+              + " / ".join(f"{v:.2g}" for v in plan.per_joint_rms_difference_nm) + " N m).",
+              ""]  # fmt: skip
+    goals.append(("pacro's plan of the eight within 15 % RMS of the lab's logged plan",
+                  f"{100 * plan.ratio:.1f} %", plan.ratio <= 0.15))
     # -- predictions ------------------------------------------------------------------------
     lines += ["## Predictions: pacro's controllers on the same tasks and plants", "",
               "With the EKF (the rig's default). Tip error: whole run (hold) and the eight's "
