@@ -137,7 +137,7 @@ def test_run_options_reach_the_run_and_its_summary(tmp_path):
     assert settings["model"]["pendulum_length"] == 0.35
     assert settings["plant"] == {"pendulum_mass": 0.45, "pendulum_length": None,
                                  "friction": "identified", "armature": None,
-                                 "torque_scale": 0.95, "torque_bias": 0.0,
+                                 "armature_scale": None, "torque_scale": 0.95, "torque_bias": 0.0,
                                  "uncertainty": None, "sample_seed": None,
                                  "sample": None}  # fmt: skip
     assert settings["sensing"]["joint_noise"] == 1e-4
@@ -146,6 +146,8 @@ def test_run_options_reach_the_run_and_its_summary(tmp_path):
     assert settings["disturbances"]["pushes"][0]["impulse"] == 0.05
     for args, message in ((["--push", "0.1,x"], "TIME,IMPULSE,AXIS"),
                           (["--torque-scale", "0"], "torque_scale"),
+                          (["--plant-armature-scale", "-1"], "plant-armature-scale"),
+                          (["--estimator-disturbance-rate", "nan"], "disturbance"),
                           (["--plant-friction", "sticky"], "sticky")):  # fmt: skip
         bad = CliRunner().invoke(main, ["run-setpoint", *args])
         assert bad.exit_code == 2 and message in bad.output, bad.output

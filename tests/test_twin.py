@@ -112,13 +112,15 @@ def test_the_survival_grid_gives_each_seed_one_thing_the_controller_does_not_kno
     from pacro.experiments.survive import STRESS_CASES, stress_case, survival_grid, survival_spec
 
     grid = survival_grid()
-    assert len(grid) == len({s.key for s in grid}) == 300  # 20 plants x 5 tasks x 3
-    assert {stress_case(s) for s in range(20)} == set(STRESS_CASES)
+    assert len(grid) == len({s.key for s in grid}) == 360  # 24 plants x 5 tasks x 3
+    assert {stress_case(s) for s in range(12)} == set(STRESS_CASES) and len(STRESS_CASES) == 12
     unmodelled = survival_spec("hold", "pmpc", 3).run_config()  # 1.5x, absent from the model
-    assert unmodelled.model.friction == "none" and unmodelled.plant.armature == 0.45
+    assert unmodelled.model.friction == "none" and unmodelled.plant.armature_scale == 1.5
+    modelled = survival_spec("hold", "pmpc", 5).run_config()  # the rig's model, plant 1.5x
+    assert modelled.model.friction == "lab-wam" and modelled.plant.armature_scale == 1.5
     eight = survival_spec("eight", "lqr", 0).run_config()
     assert eight.configuration == "lab" and eight.model.pendulum_length == 0.4675
-    assert survival_spec("headline", "mpc", 8).run_config().sensing.marker_noise == 0.005
+    assert survival_spec("headline", "mpc", 10).run_config().sensing.marker_noise == 0.005
     with pytest.raises(UnknownNameError):
         survival_spec("hold", "lab-lqr", 0)
 

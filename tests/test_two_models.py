@@ -16,6 +16,7 @@ BASE = get_preset("lab").apply(RunConfig(controller="pmpc", duration=0.2))
 PLANT_ONLY = {
     "pendulum mass": lambda c: replace(c, plant=replace(c.plant, pendulum_mass=0.6)),
     "armature": lambda c: replace(c, plant=replace(c.plant, armature=0.1)),
+    "armature scale": lambda c: replace(c, plant=replace(c.plant, armature_scale=1.5)),
     "plant friction": lambda c: replace(c, plant=replace(c.plant, friction="none")),
     "torque bias": lambda c: replace(c, plant=PlantSettings(friction="identified",
                                                              torque_bias=0.5)),
@@ -39,7 +40,8 @@ def _controller_side(config, monkeypatch) -> dict:
 
     def spy(name, inputs):
         built["estimator"] = (name, _model_digest(inputs.model), inputs.dt, inputs.joint_noise,
-                              inputs.frame_noise, inputs.damping, inputs.coulomb)  # fmt: skip
+                              inputs.frame_noise, inputs.damping, inputs.coulomb,
+                              inputs.disturbance_rate)  # fmt: skip
         return real(name, inputs)
 
     monkeypatch.setattr(sensing_module, "make_estimator", spy)
@@ -78,6 +80,10 @@ def test_the_plant_does_change(nominal):
     assert not np.array_equal(p.mj_model.dof_armature, q.mj_model.dof_armature)
     r = prepare(SetpointTask("x", 0.1, -1), PLANT_ONLY["plant seed"](BASE))
     assert not np.array_equal(r.mj_model.dof_damping, q.mj_model.dof_damping)
+    # the scale multiplies the drawn rotor inertia, joint by joint
+    s = prepare(SetpointTask("x", 0.1, -1), PLANT_ONLY["armature scale"](BASE))
+    np.testing.assert_allclose(s.mj_model.dof_armature[:4], 1.5 * q.mj_model.dof_armature[:4])
+    assert q.mj_model.dof_armature[:4].min() > 0.05
 
 
 def test_the_estimators_tuning_is_its_own_under_the_rig():
@@ -87,3 +93,18 @@ def test_the_estimators_tuning_is_its_own_under_the_rig():
                                              prepare(SetpointTask("x", 0.1, -1),
                                                      BASE).pin_model, 0.002, 0.4)  # fmt: skip
     assert inputs.joint_noise == 3e-3  # a tuning choice reaches the filter
+    fast = sensing_module.estimator_inputs(replace(s, estimator_disturbance_rate=77.0),
+                                           prepare(SetpointTask("x", 0.1, -1),
+                                                   BASE).pin_model, 0.002, 0.4)  # fmt: skip
+    assert sensing_module.make_estimator("ekf", fast).s.disturbance_rate == 77.0
+
+
+@pytest.mark.parametrize("value", [-0.5, float("nan"), float("inf")])
+def test_a_bad_scale_or_rate_is_refused_by_name(value):
+    from pacro.exceptions import ParameterError
+    from pacro.rig import SensingSettings
+
+    with pytest.raises(ParameterError, match="armature_scale"):
+        PlantSettings(armature_scale=value)
+    with pytest.raises(ParameterError, match="estimator_disturbance_rate"):
+        SensingSettings(estimator_disturbance_rate=value)

@@ -326,19 +326,27 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
 
 
 @sweep.command("survive")
-@click.option("--plants", type=click.IntRange(min=1), default=20, show_default=True,
+@click.option("--plants", type=click.IntRange(min=1), default=24, show_default=True,
               help="Sampled plants (seeds); each seed takes one stress case in turn.")
 @click.option("--controller", "controllers", default="pmpc,mpc,lqr", show_default=True,
               help="List of pmpc, mpc, lqr.")
+@click.option("--task", "tasks", default="hold,headline,circle,spiral,eight",
+              show_default=True, help="List of hold, headline, circle, spiral, eight.")
+@click.option("--estimator-disturbance-rate", "disturbance_rate",
+              type=click.FloatRange(min=0), default=None,
+              help="The EKF's disturbance rate on every run, its own tuning [N m / s^0.5] "
+                   "[default: the rig's].")
 @execution_options()
 @_handle_errors
-def sweep_survive(plants: int, controllers: str, **o: Any) -> None:
+def sweep_survive(plants: int, controllers: str, tasks: str, disturbance_rate: float | None,
+                  **o: Any) -> None:  # fmt: skip
     """The rig's tasks and the lab's eight by pacro's controllers, one stress case per seed."""
     from ..experiments import ResultStore
-    from ..experiments.survive import SURVIVAL_CONTROLLERS, survival_grid
+    from ..experiments.survive import SURVIVAL_CONTROLLERS, SURVIVAL_TASKS, survival_grid
     from ..experiments.survive_page import write_survival_page
 
-    _run(survival_grid(plants, _choices(controllers, "--controller", SURVIVAL_CONTROLLERS)), o)
+    _run(survival_grid(plants, _choices(controllers, "--controller", SURVIVAL_CONTROLLERS),
+                       _choices(tasks, "--task", SURVIVAL_TASKS), disturbance_rate), o)
     page = write_survival_page(ResultStore(o["out_dir"]))
     if page is not None:
         click.echo(f"wrote {page}")

@@ -457,7 +457,9 @@ def format_summary(result: RunResult) -> str:
             f"{k}={v}" for k, v in summary["task_settings"].items())),
         ("controller", f"{st.controller} ({st.strategy}), H={st.mpc.horizon}, "
                        f"f={st.mpc.factor}, config={st.configuration}, preset={st.preset}"),
-        *([("plant", st.plant.sample.text())] if st.plant.sample is not None else []),
+        *([("plant", st.plant.sample.text() + ("" if st.plant.armature_scale is None else
+                                                f"; its armature x{st.plant.armature_scale:g}"))]
+          if st.plant.sample is not None else []),
         (f"position error ({window})", f"{m.position_error_m:.4g} m"),
         (f"angle error ({window})", f"{m.angle_error_deg:.4g} deg"
          + ("" if math.isnan(m.plan_angle_deg) else f" (plan: {m.plan_angle_deg:.4g} deg)")),

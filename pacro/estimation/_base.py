@@ -159,6 +159,8 @@ class EstimatorInputs:
         frame_noise: Standard deviation of a frame's hinge angle it assumes [rad].
         damping: Viscous friction to model per arm joint [N m s/rad].
         coulomb: Coulomb friction to model per arm joint [N m].
+        disturbance_rate: Random-walk intensity of the torque disturbance the estimator
+            assumes (``None``: its own default) [N m / s^0.5].
     """
 
     model: object
@@ -167,3 +169,4 @@ class EstimatorInputs:
     frame_noise: float  # [rad]
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
+    disturbance_rate: float | None = None  # [N m / s^0.5]

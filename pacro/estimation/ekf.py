@@ -373,6 +373,7 @@ class ExtendedKalmanFilter(Estimator):
 
 def build_ekf(inputs: EstimatorInputs) -> ExtendedKalmanFilter:
     """The EKF with the noise levels and friction of ``inputs`` (the registry's builder)."""
+    rate = {} if inputs.disturbance_rate is None else {"disturbance_rate": inputs.disturbance_rate}
     settings = EkfSettings(joint_noise=inputs.joint_noise, pendulum_noise=inputs.frame_noise,
-                           damping=inputs.damping, coulomb=inputs.coulomb)  # fmt: skip
+                           damping=inputs.damping, coulomb=inputs.coulomb, **rate)  # fmt: skip
     return ExtendedKalmanFilter(inputs.model, settings, inputs.dt)

@@ -21,9 +21,11 @@ STRESS_CASES: dict[str, dict] = {
     "the drawn plant": {},
     "rotor inertia unmodelled (the draw's, 1x)": {"settings": (("friction", "none"),)},
     "rotor inertia unmodelled, 0.5x": {"settings": (("friction", "none"),
-                                                    ("plant_armature", 0.16))},
+                                                    ("plant_armature_scale", 0.5))},
     "rotor inertia unmodelled, 1.5x": {"settings": (("friction", "none"),
-                                                    ("plant_armature", 0.45))},
+                                                    ("plant_armature_scale", 1.5))},
+    "rotor inertia modelled, the plant's 0.5x": {"settings": (("plant_armature_scale", 0.5),)},
+    "rotor inertia modelled, the plant's 1.5x": {"settings": (("plant_armature_scale", 1.5),)},
     "a uniform plant armature 0.1": {"settings": (("plant_armature", 0.1),)},
     "the identified file in the plant only": {"settings": (("friction", "none"),
                                                            ("plant_friction", "lab-wam"))},
@@ -33,7 +35,9 @@ STRESS_CASES: dict[str, dict] = {
     "the rig's pendulum": {"settings": tuple(LAB_PENDULUM.items())},
 }  # fmt: skip
 """One thing the controller does not know, per case (RunSpec changes; ``settings`` by option
-name). The uniform armatures stand for the identified 0.06-0.41 kg m^2 (mean 0.2) scaled."""
+name). "Unmodelled": the controller's model has no rotor inertia (``--friction none``) while
+the plant has the drawn one, scaled per joint; "modelled": the controller has the identified
+arm's (the rig's default) and the plant's is scaled; the uniform 0.1 kg m^2 is the issue's."""
 
 
 def _tasks() -> dict[str, dict]:
@@ -43,8 +47,19 @@ def _tasks() -> dict[str, dict]:
     return tasks
 
 
-def survival_spec(task: str, controller: str, seed: int) -> RunSpec:
+SURVIVAL_TASKS: tuple[str, ...] = ("hold", "headline", "circle", "spiral", "eight")
+
+
+def survival_spec(task: str, controller: str, seed: int,
+                  disturbance_rate: float | None = None) -> RunSpec:  # fmt: skip
     """The run of ``seed`` (its stress case: ``seed`` mod the number of cases).
+
+    Args:
+        task: One of :data:`SURVIVAL_TASKS`.
+        controller: One of :data:`SURVIVAL_CONTROLLERS`.
+        seed: The plant's and the sensors' seed.
+        disturbance_rate: The EKF's disturbance rate (its own tuning, on every run;
+            ``None``: the rig's) [N m / s^0.5].
 
     Raises:
         UnknownNameError: Unknown task or controller.
@@ -60,6 +75,8 @@ def survival_spec(task: str, controller: str, seed: int) -> RunSpec:
     if task == "eight":  # the lab's pendulum on the lab's eight, as the judge's rig slice
         settings.update(LAB_PENDULUM)
     settings.update(dict(case.get("settings", ())))
+    if disturbance_rate is not None:
+        settings["estimator_disturbance_rate"] = float(disturbance_rate)
     fields.update({k: v for k, v in case.items() if k != "settings"})
     return RunSpec(controller=controller, noise_seed=seed, **tasks[task], **fields,
                    settings=tuple(settings.items()))  # fmt: skip
@@ -70,9 +87,10 @@ def stress_case(seed: int) -> str:
     return list(STRESS_CASES)[seed % len(STRESS_CASES)]
 
 
-def survival_grid(plants: int = 20, controllers: Sequence[str] = SURVIVAL_CONTROLLERS,
-                  tasks: Sequence[str] | None = None) -> list[RunSpec]:  # fmt: skip
-    """``plants`` seeds x tasks x controllers (300 runs by default).
+def survival_grid(plants: int = 24, controllers: Sequence[str] = SURVIVAL_CONTROLLERS,
+                  tasks: Sequence[str] | None = None, disturbance_rate: float | None = None
+                  ) -> list[RunSpec]:  # fmt: skip
+    """``plants`` seeds x tasks x controllers (360 runs by default: each case twice).
 
     Raises:
         ParameterError: ``plants`` < 1.
@@ -80,4 +98,5 @@ def survival_grid(plants: int = 20, controllers: Sequence[str] = SURVIVAL_CONTRO
     if not (isinstance(plants, int) and plants >= 1):
         raise ParameterError("plants", plants, "an integer >= 1")
     names = tuple(_tasks()) if tasks is None else tuple(tasks)
-    return [survival_spec(t, c, s) for s in range(plants) for t in names for c in controllers]
+    return [survival_spec(t, c, s, disturbance_rate) for s in range(plants) for t in names
+            for c in controllers]  # fmt: skip

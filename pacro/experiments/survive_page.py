@@ -52,6 +52,19 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
             k, n = int(part["failed"].sum()), len(part)
             cells.append(f"{k} of {n}" if n else "-")
         lines.append(f"| {case} | " + " | ".join(cells) + " |")
+    lines += ["", "## The hold's whole-run tip error per stress case [m]", "",
+              f"Each seed's (goal: at most {HOLD_GOAL_M:g} m); `fell`: fell or crashed.", "",
+              "| stress case | " + " | ".join(SURVIVAL_CONTROLLERS) + " |",
+              "|---|" + "---|" * len(SURVIVAL_CONTROLLERS)]  # fmt: skip
+    hold = frame[frame["name"] == "hold"]
+    for case in STRESS_CASES:
+        cells = []
+        for c in SURVIVAL_CONTROLLERS:
+            part = hold[(hold["case"] == case) & (hold["controller"] == c)].sort_values(
+                "noise_seed")  # fmt: skip
+            cells.append(", ".join("fell" if f else f"{float(e):.2g}" for f, e in zip(
+                part["failed"], part["run_position_error_m"], strict=True)) or "-")
+        lines.append(f"| {case} | " + " | ".join(cells) + " |")
     lines += ["", "## Per controller and task", "", "| controller | task | failed | P(fail) 95 % "
               "| tip error, median of the balanced [m] |", "|---|---|---|---|---|"]
     for c in SURVIVAL_CONTROLLERS:

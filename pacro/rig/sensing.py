@@ -53,7 +53,8 @@ def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole
         sensing.estimator_marker_noise  # fmt: skip
     tuned = replace(sensing, marker_noise=marker)
     return EstimatorInputs(model, dt, joint_noise=max(joint, JOINT_NOISE_FLOOR),
-                           frame_noise=frame_angle_noise(tuned, pole_length), **friction)
+                           frame_noise=frame_angle_noise(tuned, pole_length),
+                           disturbance_rate=sensing.estimator_disturbance_rate, **friction)
 
 
 class EstimatedSensing:

@@ -60,6 +60,8 @@ class PlantSettings:
         friction: Plant only: none, identified or a pacro identify file (friction and
             armature).
         armature: Plant only: rotor inertia per arm joint [kg m^2].
+        armature_scale: Plant only: the plant's rotor inertia (drawn, from a file or
+            given) times this [-].
         torque_scale: Applied torque = scale x commanded + bias.
         torque_bias: Torque offset on every arm joint [N m].
         uncertainty: Plant only: one arm drawn per seed from what is known of the real one:
@@ -76,6 +78,8 @@ class PlantSettings:
         name="plant_friction", metavar="NAME|PARAMS.json"))
     armature: float | None = field(default=None, metadata=option(
         name="plant_armature"))  # [kg m^2]
+    armature_scale: float | None = field(default=None, metadata=option(
+        name="plant_armature_scale", low=0))  # [-]
     torque_scale: float = 1.0  # [-]
     torque_bias: float = 0.0  # [N m]
     uncertainty: str | None = field(default=None, metadata=option(
@@ -93,8 +97,9 @@ class PlantSettings:
             value = getattr(self, name)
             if value is not None:
                 _finite(name, value, 0.0, strict=True)
-        if self.armature is not None:
-            _finite("armature", self.armature, 0.0)
+        for name in ("armature", "armature_scale"):
+            if getattr(self, name) is not None:
+                _finite(name, getattr(self, name), 0.0)
         check_friction_name(self.friction, "plant friction")
         _finite("torque_scale", self.torque_scale, 0.0, strict=True)
         _finite("torque_bias", self.torque_bias)
@@ -120,7 +125,8 @@ class PlantSettings:
     def same_model(self) -> bool:
         """The plant's model is the planner's."""
         return self.sample is None and all(v is None for v in (
-            self.pendulum_mass, self.pendulum_length, self.friction, self.armature))
+            self.pendulum_mass, self.pendulum_length, self.friction, self.armature,
+            self.armature_scale))
 
     @property
     def torque_offsets(self) -> tuple[float, ...]:
@@ -144,7 +150,11 @@ class PlantSettings:
         options = ModelOptions(pendulum_length=self.pendulum_length,
                                pendulum_mass=self.pendulum_mass, friction=self.friction,
                                armature=self.armature)  # fmt: skip
-        return options.apply(params)
+        params = options.apply(params)
+        if self.armature_scale is not None:
+            params = replace(params, armature=tuple(self.armature_scale * a
+                                                    for a in params.armature))  # fmt: skip
+        return params
 
 
 @dataclass(frozen=True)
@@ -188,6 +198,9 @@ class SensingSettings:
             (default: --joint-noise) [rad].
         estimator_marker_noise: Marker noise scale the estimator assumes, its own tuning
             (default: --marker-noise) [m].
+        estimator_disturbance_rate: How fast the EKF lets the torque beside the command
+            change, its own tuning (random-walk intensity; fast, it follows what the model
+            lacks, such as rotor inertia) [N m / s^0.5].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
@@ -214,6 +227,8 @@ class SensingSettings:
         low=0))  # [rad]
     estimator_marker_noise: float | None = field(default=None, metadata=option(
         low=0))  # [m]
+    estimator_disturbance_rate: float | None = field(default=None, metadata=option(
+        low=0))  # [N m / s^0.5]
     compensate_disturbance: bool = field(default=True, metadata=option(
         flag="compensation/no-compensation"))
 
@@ -222,7 +237,8 @@ class SensingSettings:
             raise UnknownNameError("estimator", self.estimator, estimator_choices())
         check_friction_name(self.estimator_friction, "estimator friction")
         _finite("marker_noise", self.marker_noise, 0.0)
-        for name in ("estimator_joint_noise", "estimator_marker_noise"):
+        for name in ("estimator_joint_noise", "estimator_marker_noise",
+                     "estimator_disturbance_rate"):
             if getattr(self, name) is not None:
                 _finite(name, getattr(self, name), 0.0)
         if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
@@ -246,7 +262,7 @@ class SensingSettings:
     def exact(self) -> bool:
         """The controller sees MuJoCo's state (how an estimator would be used does not count)."""
         return replace(self, seed=0, estimator_friction=None, estimator_joint_noise=None,
-                       estimator_marker_noise=None,
+                       estimator_marker_noise=None, estimator_disturbance_rate=None,
                        compensate_disturbance=True) == SensingSettings()  # fmt: skip
 
     @property
