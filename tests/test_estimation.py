@@ -251,3 +251,74 @@ def test_estimator_options_alone_leave_the_sensing_exact():
     assert SensingSettings(compensate_disturbance=False).exact
     assert SensingSettings(estimator_friction="identified").exact
     assert not SensingSettings(estimator="ekf").exact
+
+
+def _biased_run(frame_bias: float, bias=(0.01, -0.006), steps=2500):
+    """A hold in MuJoCo (the controller reads the truth) whose frames are biased by ``bias``."""
+    import pinocchio as pin
+
+    p = prepare(SetpointTask("x", 0.0, -1), RunConfig(duration=steps * DT))
+    m, d = p.mj_model, mujoco.MjData(p.mj_model)
+    d.qpos[:] = p.q0
+    mujoco.mj_forward(m, d)
+    model = p.pin_model
+    data = model.createData()
+    f = ExtendedKalmanFilter(model, EkfSettings(frame_bias=frame_bias), dt=DT)
+    rng = np.random.default_rng(3)
+    x = np.concatenate([d.qpos, d.qvel])
+    f.reset(x)
+    p.controller.reset(x)
+    tip, pivot = model.getFrameId("pendulum_tip"), model.getJointId("pendulum_x")
+    errors = []
+    for k in range(steps):
+        t = k * DT
+        x = np.concatenate([d.qpos, d.qvel])
+        if k:
+            f.predict()
+            f.update_joints(d.qpos[:4] + rng.normal(0, 5e-4, 4))
+        if k % 4 == 0:  # a frame every 8 ms, of the pole seen off by the bias
+            pin.framesForwardKinematics(model, data, d.qpos)
+            r = data.oMf[tip].translation - data.oMi[pivot].translation
+            u = r / np.linalg.norm(r) + np.array([*bias, 0.0]) + rng.normal(0, 1e-3, 3)
+            f.update_direction(u / np.linalg.norm(u), t)
+        ctrl = p.controller.step(x, t)
+        f.apply(ctrl)
+        d.ctrl[:] = ctrl
+        mujoco.mj_step(m, d)
+        errors.append(f.state[4:6] - d.qpos[4:6])
+    return f, np.abs(np.array(errors)[-250:]).mean()
+
+
+def test_it_learns_a_frame_bias_and_then_sees_the_pole_itself():
+    learned, error = _biased_run(0.01)
+    np.testing.assert_allclose(learned.frame_bias, (0.01, -0.006), atol=2.5e-3)
+    _, unlearned = _biased_run(0.0)
+    assert unlearned > 4e-3  # the bias goes into the hinge estimate without the state
+    assert error < 0.3 * unlearned
+
+
+def test_the_frame_bias_enters_the_direction_model_as_its_derivative(model):
+    f = ExtendedKalmanFilter(model, EkfSettings(frame_bias=0.01), dt=DT)
+    x0 = _x0(model)
+    f.reset(x0)
+    assert f.nz == 18 and f.frame_bias.shape == (2,)
+    f.z[f._b] = (0.004, -0.002)
+    f._store()  # a frame is applied to the stored estimate of its instant
+    u = _direction(model, x0[:6]) + np.array([0.004, -0.002, 0.0])
+    before = f.z.copy()
+    assert f.update_direction(u / np.linalg.norm(u), f.t)  # what the model predicts: no move
+    np.testing.assert_allclose(f.z, before, atol=1e-9)
+    # H's bias columns against finite differences of the biased direction's across-pole part
+    E = np.linalg.svd(np.eye(3) - np.outer(u, u) / (u @ u))[0][:, :2].T  # any basis across u
+    basis = f._H[:, f._b]
+    eps, fd = 1e-6, np.zeros((3, 2))
+    for i in range(2):
+        db = np.zeros(3)
+        db[i] = eps
+        up, um = u + db, u - db
+        fd[:, i] = (up / np.linalg.norm(up) - um / np.linalg.norm(um)) / (2 * eps)
+    # the filter's rows span the same plane as E: compare through a 2x2 rotation
+    R = np.linalg.lstsq((E @ fd).T, basis.T, rcond=None)[0].T
+    # (to first order in the bias: its normalisation scales the columns by 1 / |u + b|)
+    np.testing.assert_allclose(R @ E @ fd, basis, atol=1e-3)
+    np.testing.assert_allclose(R @ R.T, np.eye(2), atol=1e-3)

@@ -41,7 +41,7 @@ def _controller_side(config, monkeypatch) -> dict:
     def spy(name, inputs):
         built["estimator"] = (name, _model_digest(inputs.model), inputs.dt, inputs.joint_noise,
                               inputs.frame_noise, inputs.damping, inputs.coulomb,
-                              inputs.disturbance_rate)  # fmt: skip
+                              inputs.disturbance_rate, inputs.frame_bias)  # fmt: skip
         return real(name, inputs)
 
     monkeypatch.setattr(sensing_module, "make_estimator", spy)
@@ -89,6 +89,7 @@ def test_the_plant_does_change(nominal):
 def test_the_estimators_tuning_is_its_own_under_the_rig():
     s = BASE.sensing
     assert (s.estimator_joint_noise, s.estimator_marker_noise) == (5e-4, 1e-3)
+    assert s.estimator_frame_bias == 0.01  # from the stated ranges, not from a draw
     inputs = sensing_module.estimator_inputs(replace(s, estimator_joint_noise=3e-3),
                                              prepare(SetpointTask("x", 0.1, -1),
                                                      BASE).pin_model, 0.002, 0.4)  # fmt: skip

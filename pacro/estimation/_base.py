@@ -83,8 +83,8 @@ class Estimator(ABC):
 
     Attributes:
         n: Joints of the model (arm, then the two hinges).
-        z: The estimate ``(q, v, d)``: positions [rad], velocities [rad/s] and a torque
-            disturbance per arm joint [N m].
+        z: The estimate ``(q, v, d, ...)``: positions [rad], velocities [rad/s], a torque
+            disturbance per arm joint [N m], then what an estimator adds of its own.
         t: Time of the estimate [s].
         stats: Counters since the last reset.
     """
@@ -142,7 +142,7 @@ class Estimator(ABC):
     @property
     def disturbance(self) -> np.ndarray:
         """The estimated torque disturbance on each arm joint [N m] (a view)."""
-        return self.z[2 * self.n :]
+        return self.z[2 * self.n : 2 * self.n + N_ARM]
 
 
 @dataclass(frozen=True)
@@ -161,6 +161,8 @@ class EstimatorInputs:
         coulomb: Coulomb friction to model per arm joint [N m].
         disturbance_rate: Random-walk intensity of the torque disturbance the estimator
             assumes (``None``: its own default) [N m / s^0.5].
+        frame_bias: Standard deviation of a bias of the frames' pole direction the estimator
+            learns (0: none) [rad].
     """
 
     model: object
@@ -170,3 +172,4 @@ class EstimatorInputs:
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
     disturbance_rate: float | None = None  # [N m / s^0.5]
+    frame_bias: float = 0.0  # [rad]

@@ -12,6 +12,13 @@ measured direction in the world (:meth:`ExtendedKalmanFilter.update_direction`):
 is a function of the whole estimated configuration, so the arm's encoder noise, which enters
 hinge angles computed from a single joint reading, is filtered too. An innovation outside the
 chi-square gate is rejected and counted.
+
+With ``frame_bias`` > 0 the state also carries ``b``, a constant offset of the measured pole
+direction along the world x and y axes (markers glued off their sites, a base that is not
+level: the capture's pole is not the model's). A biased frame alone cannot tell it from a
+tilt, but the dynamics can: a pole held tilted would fall, so a tilt that persists while the
+arm holds still is learned as bias, and the controller balances the pole itself, not its
+image.
 """
 
 from __future__ import annotations
@@ -54,6 +61,9 @@ class EkfSettings:
             ``coulomb x tanh(v / coulomb_velocity)`` [N m].
         coulomb_velocity: Joint speed of the smoothing [rad/s] (gentle: a compensation of a
             steep Coulomb model chatters at rest, as the lab found on the rig).
+        frame_bias: Standard deviation of the frames' direction bias at reset, per world
+            axis x and y [rad] (0: no bias is estimated).
+        frame_bias_rate: Random-walk intensity of that bias [rad / s^0.5].
     """
 
     joint_noise: float = 5e-4  # [rad]
@@ -69,6 +79,8 @@ class EkfSettings:
     damping: tuple[float, ...] = (0.0,) * N_ARM  # [N m s/rad]
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
     coulomb_velocity: float = 0.3  # [rad/s]
+    frame_bias: float = 0.0  # [rad]
+    frame_bias_rate: float = 1e-4  # [rad / s^0.5]
 
     def __post_init__(self) -> None:
         check_friction(self.damping, self.coulomb, self.coulomb_velocity)
@@ -78,7 +90,8 @@ class EkfSettings:
             if not (is_finite(value) and value > 0):
                 raise ParameterError(name, value, "a finite number > 0")
         for name in ("arm_acceleration_noise", "pendulum_acceleration_noise",
-                     "disturbance_rate", "initial_disturbance"):  # fmt: skip
+                     "disturbance_rate", "initial_disturbance", "frame_bias",
+                     "frame_bias_rate"):  # fmt: skip
             value = getattr(self, name)
             if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
@@ -109,20 +122,24 @@ class ExtendedKalmanFilter(Estimator):
         self.s = settings or EkfSettings()
         self.dt = float(dt)
         n = model.nv
-        self.n, self.nz = n, 2 * n + N_ARM
+        self._nb = 2 if self.s.frame_bias > 0 else 0  # the frame bias's components
+        self.n, self.nz = n, 2 * n + N_ARM + self._nb
         self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
+        self._b = slice(2 * n + N_ARM, self.nz)
         self._tau = np.zeros(n)
         self._F = np.eye(self.nz)  # the identity blocks stay; the dynamic ones are rewritten
         F = self._F
-        self._blocks = (F[n : 2 * n, :n], F[n : 2 * n, n : 2 * n], F[n : 2 * n, 2 * n :],
-                        F[:n, :n], F[:n, n : 2 * n], F[:n, 2 * n :])  # fmt: skip
+        d = self._d
+        self._blocks = (F[n : 2 * n, :n], F[n : 2 * n, n : 2 * n], F[n : 2 * n, d],
+                        F[:n, :n], F[:n, n : 2 * n], F[:n, d])  # fmt: skip
         self._tmp = np.zeros((self.nz, self.nz))
         s = self.s
         # Process noise per unit time (random walk of d) and per unit time^2 (accelerations).
-        self._q_rate = np.concatenate([np.zeros(2 * n), np.full(N_ARM, s.disturbance_rate**2)])
+        self._q_rate = np.concatenate([np.zeros(2 * n), np.full(N_ARM, s.disturbance_rate**2),
+                                       np.full(self._nb, s.frame_bias_rate**2)])  # fmt: skip
         self._q_accel = np.concatenate([np.zeros(n), np.full(N_ARM, s.arm_acceleration_noise**2),
                                         np.full(2, s.pendulum_acceleration_noise**2),
-                                        np.zeros(N_ARM)])  # fmt: skip
+                                        np.zeros(N_ARM + self._nb)])  # fmt: skip
         self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
         self._damping = np.asarray(s.damping, dtype=float)
         self._coulomb = np.asarray(s.coulomb, dtype=float)
@@ -171,7 +188,8 @@ class ExtendedKalmanFilter(Estimator):
         self.z[:] = 0.0
         self.z[: 2 * n] = x0
         std = np.concatenate([np.full(n, s.initial_position), np.full(n, s.initial_velocity),
-                              np.full(N_ARM, max(s.initial_disturbance, 1e-9))])  # fmt: skip
+                              np.full(N_ARM, max(s.initial_disturbance, 1e-9)),
+                              np.full(self._nb, s.frame_bias)])  # fmt: skip
         self.P[:] = np.diag(std**2)
         self.u[:] = 0.0 if u0 is None else u0
         self.t = self._t0 = float(t0)
@@ -224,6 +242,14 @@ class ExtendedKalmanFilter(Estimator):
     def covariance(self) -> np.ndarray:
         """Covariance of the estimate ``z`` (a view)."""
         return self.P
+
+    @property
+    def frame_bias(self) -> np.ndarray:
+        """The estimated bias of the frames' pole direction along world x and y [rad].
+
+        A view; empty unless :attr:`EkfSettings.frame_bias` > 0.
+        """
+        return self.z[self._b]
 
     @property
     def unmodelled_torque(self) -> np.ndarray:
@@ -341,6 +367,9 @@ class ExtendedKalmanFilter(Estimator):
         r = data.oMf[self._tip].translation - data.oMi[self._pivot].translation
         length = float(np.linalg.norm(r))
         u = r / length
+        if self._nb:  # what the capture sees: the pole's direction, offset by the bias
+            u[:2] += self.z[self._b]
+            u /= np.linalg.norm(u)
         frame = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
         dr = (pin.getFrameJacobian(model, data, self._tip, frame)[:3]
               - pin.getJointJacobian(model, data, self._pivot, frame)[:3])  # fmt: skip
@@ -352,6 +381,8 @@ class ExtendedKalmanFilter(Estimator):
         e2 = np.cross(u, e1)
         E = np.stack([e1, e2])
         self._H[:, :n] = E @ dr / length  # E u = 0: the projection (I - u u^T) drops out
+        if self._nb:  # d u / d b = (I - u u^T) [e_x e_y] to first order; E drops u again
+            self._H[:, self._b] = E[:, :2]
         H = self._H
         PHt = self.P @ H.T
         S = H @ PHt + self._R_frame
@@ -375,5 +406,6 @@ def build_ekf(inputs: EstimatorInputs) -> ExtendedKalmanFilter:
     """The EKF with the noise levels and friction of ``inputs`` (the registry's builder)."""
     rate = {} if inputs.disturbance_rate is None else {"disturbance_rate": inputs.disturbance_rate}
     settings = EkfSettings(joint_noise=inputs.joint_noise, pendulum_noise=inputs.frame_noise,
-                           damping=inputs.damping, coulomb=inputs.coulomb, **rate)  # fmt: skip
+                           damping=inputs.damping, coulomb=inputs.coulomb,
+                           frame_bias=inputs.frame_bias, **rate)  # fmt: skip
     return ExtendedKalmanFilter(inputs.model, settings, inputs.dt)

@@ -37,10 +37,16 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
                          name=frame.apply(_task, axis=1),
                          failed=~frame["outcome"].isin(("balanced", "missed")))  # fmt: skip
     commits = sorted({str(c)[:8] for c in frame.get("provenance.git_commit", [])})
+    names = [n for n in ("hold", "headline", "circle", "spiral", "eight")
+             if n in set(frame["name"])]  # fmt: skip
+    rate = frame.get("settings.sensing.estimator_disturbance_rate")
+    rates = sorted({float(r) for r in rate.dropna()}) if rate is not None else []
+    tuning = (" The EKF's disturbance rate: " + ", ".join(f"{r:g}" for r in rates)
+              + " N m / s^0.5 (its own tuning, on every run).") if rates else ""  # fmt: skip
     lines = ["# Survival sweep: what the real arm may be, and the controller does not know", "",
              "Under `--rig lab` (the plant drawn per seed around the identified arm), each seed "
-             "with one stress case in turn; the rig's four tasks and the lab's eight. "
-             f"{len(frame)} runs, code version {', '.join(commits) or '-'}.", "",
+             f"with one stress case in turn; tasks: {', '.join(names)}. "
+             f"{len(frame)} runs, code version {', '.join(commits) or '-'}.{tuning}", "",
              "Made by:", "", "```bash", *commands, "```", "",
              "## Failed runs (fell or crashed) per stress case", "",
              "| stress case | " + " | ".join(SURVIVAL_CONTROLLERS) + " |",

@@ -54,7 +54,8 @@ def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole
     tuned = replace(sensing, marker_noise=marker)
     return EstimatorInputs(model, dt, joint_noise=max(joint, JOINT_NOISE_FLOOR),
                            frame_noise=frame_angle_noise(tuned, pole_length),
-                           disturbance_rate=sensing.estimator_disturbance_rate, **friction)
+                           disturbance_rate=sensing.estimator_disturbance_rate,
+                           frame_bias=sensing.estimator_frame_bias or 0.0, **friction)
 
 
 class EstimatedSensing:
