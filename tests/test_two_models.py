@@ -86,10 +86,15 @@ def test_the_plant_does_change(nominal):
     assert q.mj_model.dof_armature[:4].min() > 0.05
 
 
+def inputs_bias(sensing) -> float:
+    model = prepare(SetpointTask("x", 0.1, -1), BASE).pin_model
+    return sensing_module.estimator_inputs(sensing, model, 0.002, 0.4).frame_bias
+
+
 def test_the_estimators_tuning_is_its_own_under_the_rig():
     s = BASE.sensing
     assert (s.estimator_joint_noise, s.estimator_marker_noise) == (5e-4, 1e-3)
-    assert s.estimator_frame_bias == 0.01  # from the stated ranges, not from a draw
+    assert inputs_bias(s) == 0.01  # the EKF's own default, not from a draw
     inputs = sensing_module.estimator_inputs(replace(s, estimator_joint_noise=3e-3),
                                              prepare(SetpointTask("x", 0.1, -1),
                                                      BASE).pin_model, 0.002, 0.4)  # fmt: skip
@@ -98,6 +103,7 @@ def test_the_estimators_tuning_is_its_own_under_the_rig():
                                            prepare(SetpointTask("x", 0.1, -1),
                                                    BASE).pin_model, 0.002, 0.4)  # fmt: skip
     assert sensing_module.make_estimator("ekf", fast).s.disturbance_rate == 77.0
+    assert inputs_bias(replace(s, estimator_frame_bias=0.0)) == 0.0  # told none: none
 
 
 @pytest.mark.parametrize("value", [-0.5, float("nan"), float("inf")])

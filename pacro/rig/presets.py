@@ -53,9 +53,6 @@ LAB = RigPreset("lab", (
     ("mpc", "delay_source", "drawn"),
     ("sensing", "estimator", "ekf"), ("sensing", "estimator_friction", "identified"),
     ("sensing", "estimator_joint_noise", 5e-4), ("sensing", "estimator_marker_noise", 1e-3),
-    # The frames' bias the EKF learns, its own tuning from the stated ranges (markers up to
-    # 3 mm off over their ~0.2 m spread, a base up to 1 deg off level), not from any draw.
-    ("sensing", "estimator_frame_bias", 0.01),
     ("model", "friction", "lab-wam"),
 ))  # fmt: skip
 

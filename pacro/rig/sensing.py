@@ -22,6 +22,11 @@ from .encoders import Sensor
 from .mocap import MotionCapture
 from .settings import SensingSettings
 
+FRAME_BIAS = 0.01
+"""The frames' direction bias the EKF learns by default [rad]: its own tuning, from what a
+capture of a real pole gets wrong (markers a few millimetres off their sites over a spread of
+~0.2 m, a base a degree off level), not from any plant."""
+
 JOINT_NOISE_FLOOR = 5e-5
 """The filter's joint noise when the readings have none [rad]: the one-step prediction of an
 exact reading is not exact (the plant is MuJoCo, not the planner's model)."""
@@ -55,7 +60,8 @@ def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole
     return EstimatorInputs(model, dt, joint_noise=max(joint, JOINT_NOISE_FLOOR),
                            frame_noise=frame_angle_noise(tuned, pole_length),
                            disturbance_rate=sensing.estimator_disturbance_rate,
-                           frame_bias=sensing.estimator_frame_bias or 0.0, **friction)
+                           frame_bias=FRAME_BIAS if sensing.estimator_frame_bias is None
+                           else sensing.estimator_frame_bias, **friction)  # fmt: skip
 
 
 class EstimatedSensing:

@@ -203,7 +203,7 @@ class SensingSettings:
             lacks, such as rotor inertia) [N m / s^0.5].
         estimator_frame_bias: The EKF learns a constant bias of the frames' pole direction
             (markers off their sites, a base not level) of about this size, its own tuning
-            (default: none) [rad].
+            (default: 0.01; 0: none) [rad].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
