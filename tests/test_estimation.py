@@ -30,11 +30,13 @@ def _step(f, z, u, h):
 
 
 @pytest.mark.parametrize("friction", [{}, {"damping": (1.3, 0.5, 1.5, 0.15),
-                                             "coulomb": (1.7, 1.4, 0.7, 0.85)}])
+                                             "coulomb": (1.7, 1.4, 0.7, 0.85)},
+                                      {"armature": 0.2, "frame_bias": 0.01}])
 def test_the_linearisation_matches_finite_differences(model, friction):
     f = ExtendedKalmanFilter(model, EkfSettings(coulomb_velocity=0.5, **friction), dt=DT)
     rng = np.random.default_rng(1)
-    z = np.concatenate([_x0(model) + rng.normal(0, 0.05, 12), rng.normal(0, 0.5, 4)])
+    z = np.concatenate([_x0(model) + rng.normal(0, 0.05, 12), rng.normal(0, 0.5, 4),
+                        rng.uniform(0.0, 0.005, f.nz - 16)])  # bias, rotor inertia
     u = rng.normal(0, 2.0, 4)
     f.z[:] = z
     f._propagate(DT, u)
@@ -322,3 +324,30 @@ def test_the_frame_bias_enters_the_direction_model_as_its_derivative(model):
     # (to first order in the bias: its normalisation scales the columns by 1 / |u + b|)
     np.testing.assert_allclose(R @ E @ fd, basis, atol=1e-3)
     np.testing.assert_allclose(R @ R.T, np.eye(2), atol=1e-3)
+
+
+def test_it_learns_the_rotor_inertia_its_model_lacks_and_leaves_the_planners_alone():
+    armature = 0.2  # [kg m^2] on every arm joint of the plant, none in the model
+    p = prepare(SetpointTask("x", 0.0, -1), RunConfig(duration=3.0,
+                                                       plant=PlantSettings(armature=armature)))
+    m, d = p.mj_model, mujoco.MjData(p.mj_model)
+    d.qpos[:] = p.q0
+    mujoco.mj_forward(m, d)
+    f = ExtendedKalmanFilter(p.pin_model, EkfSettings(armature=0.2), dt=DT)
+    rng = np.random.default_rng(4)
+    x = np.concatenate([d.qpos, d.qvel])
+    f.reset(x)
+    p.controller.reset(x)
+    for k in range(1500):
+        t = k * DT
+        x = np.concatenate([d.qpos, d.qvel])
+        if k:
+            f.predict()
+            f.update_joints(d.qpos[:4] + rng.normal(0, 5e-4, 4))
+        # the controller reads the truth; a few newton-metres at 3-5 Hz excite the arm
+        u = p.controller.step(x, t) + 3.0 * np.sin(2 * np.pi * np.array([3, 4, 5, 3.5]) * t)
+        f.apply(u)
+        d.ctrl[:] = u
+        mujoco.mj_step(m, d)
+    np.testing.assert_allclose(f.armature, armature, atol=0.08)
+    assert np.all(p.pin_model.armature == 0.0)  # the filter changed its own copy only

@@ -121,8 +121,12 @@ def test_the_survival_grid_gives_each_seed_one_thing_the_controller_does_not_kno
     eight = survival_spec("eight", "lqr", 0).run_config()
     assert eight.configuration == "lab" and eight.model.pendulum_length == 0.4675
     assert survival_spec("headline", "mpc", 10).run_config().sensing.marker_noise == 0.005
-    fast = survival_spec("hold", "pmpc", 0, disturbance_rate=200.0).run_config()
+    fast = survival_spec("hold", "pmpc", 0, {"estimator_disturbance_rate": 200.0,
+                                             "estimator_armature": 0.2}).run_config()
     assert fast.sensing.estimator_disturbance_rate == 200.0  # a tuning on every run
+    assert fast.sensing.estimator_armature == 0.2
+    with pytest.raises(UnknownNameError):
+        survival_spec("hold", "pmpc", 0, {"plant_armature": 0.1})  # not the estimator's
     assert modelled.sensing.estimator_disturbance_rate is None
     with pytest.raises(UnknownNameError):
         survival_spec("hold", "lab-lqr", 0)

@@ -336,17 +336,23 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
               type=click.FloatRange(min=0), default=None,
               help="The EKF's disturbance rate on every run, its own tuning [N m / s^0.5] "
                    "[default: the rig's].")
+@click.option("--estimator-armature", "armature", type=click.FloatRange(min=0), default=None,
+              help="The EKF learns the rotor inertia beyond its model on every run, its own "
+                   "tuning [kg m^2] [default: the rig's, none].")
 @execution_options()
 @_handle_errors
 def sweep_survive(plants: int, controllers: str, tasks: str, disturbance_rate: float | None,
-                  **o: Any) -> None:  # fmt: skip
+                  armature: float | None, **o: Any) -> None:  # fmt: skip
     """The rig's tasks and the lab's eight by pacro's controllers, one stress case per seed."""
     from ..experiments import ResultStore
     from ..experiments.survive import SURVIVAL_CONTROLLERS, SURVIVAL_TASKS, survival_grid
     from ..experiments.survive_page import write_survival_page
 
     _run(survival_grid(plants, _choices(controllers, "--controller", SURVIVAL_CONTROLLERS),
-                       _choices(tasks, "--task", SURVIVAL_TASKS), disturbance_rate), o)
+                       _choices(tasks, "--task", SURVIVAL_TASKS),
+                       {k: v for k, v in (("estimator_disturbance_rate", disturbance_rate),
+                                          ("estimator_armature", armature)) if v is not None}),
+         o)  # fmt: skip
     page = write_survival_page(ResultStore(o["out_dir"]))
     if page is not None:
         click.echo(f"wrote {page}")

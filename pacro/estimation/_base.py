@@ -163,6 +163,8 @@ class EstimatorInputs:
             assumes (``None``: its own default) [N m / s^0.5].
         frame_bias: Standard deviation of a bias of the frames' pole direction the estimator
             learns (0: none) [rad].
+        armature: Standard deviation of the rotor inertia beyond the model's the estimator
+            learns per arm joint (0: none) [kg m^2].
     """
 
     model: object
@@ -173,3 +175,4 @@ class EstimatorInputs:
     coulomb: tuple[float, ...] = (0.0,) * N_ARM  # [N m]
     disturbance_rate: float | None = None  # [N m / s^0.5]
     frame_bias: float = 0.0  # [rad]
+    armature: float = 0.0  # [kg m^2]

@@ -64,6 +64,9 @@ class EkfSettings:
         frame_bias: Standard deviation of the frames' direction bias at reset, per world
             axis x and y [rad] (0: no bias is estimated).
         frame_bias_rate: Random-walk intensity of that bias [rad / s^0.5].
+        armature: Standard deviation at reset of the rotor inertia the arm joints have beyond
+            the model's [kg m^2] (0: none is estimated).
+        armature_rate: Random-walk intensity of that inertia [kg m^2 / s^0.5].
     """
 
     joint_noise: float = 5e-4  # [rad]
@@ -81,6 +84,8 @@ class EkfSettings:
     coulomb_velocity: float = 0.3  # [rad/s]
     frame_bias: float = 0.0  # [rad]
     frame_bias_rate: float = 1e-4  # [rad / s^0.5]
+    armature: float = 0.0  # [kg m^2]
+    armature_rate: float = 1e-3  # [kg m^2 / s^0.5]
 
     def __post_init__(self) -> None:
         check_friction(self.damping, self.coulomb, self.coulomb_velocity)
@@ -91,7 +96,7 @@ class EkfSettings:
                 raise ParameterError(name, value, "a finite number > 0")
         for name in ("arm_acceleration_noise", "pendulum_acceleration_noise",
                      "disturbance_rate", "initial_disturbance", "frame_bias",
-                     "frame_bias_rate"):  # fmt: skip
+                     "frame_bias_rate", "armature", "armature_rate"):  # fmt: skip
             value = getattr(self, name)
             if not (is_finite(value) and value >= 0):
                 raise ParameterError(name, value, "a finite number >= 0")
@@ -118,14 +123,22 @@ class ExtendedKalmanFilter(Estimator):
                                  "4 arm joints and 2 hinges, all revolute")  # fmt: skip
         if not (is_finite(dt) and dt > 0):
             raise ParameterError("dt", dt, "a finite number > 0 [s]")
-        self.model, self.data = model, model.createData()
         self.s = settings or EkfSettings()
+        self._na = N_ARM if self.s.armature > 0 else 0  # the estimated rotor inertias
+        # Its own copy when it changes the rotor inertia (the planner keeps its model).
+        self.model = pin.Model(model) if self._na else model
+        self.data = self.model.createData()
+        self._armature0 = np.array(model.armature[:N_ARM])
         self.dt = float(dt)
         n = model.nv
         self._nb = 2 if self.s.frame_bias > 0 else 0  # the frame bias's components
-        self.n, self.nz = n, 2 * n + N_ARM + self._nb
+        self.n, self.nz = n, 2 * n + N_ARM + self._nb + self._na
         self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
-        self._b = slice(2 * n + N_ARM, self.nz)
+        self._b = slice(2 * n + N_ARM, 2 * n + N_ARM + self._nb)
+        self._a = slice(2 * n + N_ARM + self._nb, self.nz)
+        self._acc = np.zeros(N_ARM)  # the arm's accelerations of the last step
+        self._a_low = -self._armature0  # the joints' rotor inertia stays >= 0
+        self._a_high = np.zeros(N_ARM)  # set at reset: each joint's own inertia there
         self._tau = np.zeros(n)
         self._F = np.eye(self.nz)  # the identity blocks stay; the dynamic ones are rewritten
         F = self._F
@@ -136,10 +149,11 @@ class ExtendedKalmanFilter(Estimator):
         s = self.s
         # Process noise per unit time (random walk of d) and per unit time^2 (accelerations).
         self._q_rate = np.concatenate([np.zeros(2 * n), np.full(N_ARM, s.disturbance_rate**2),
-                                       np.full(self._nb, s.frame_bias_rate**2)])  # fmt: skip
+                                       np.full(self._nb, s.frame_bias_rate**2),
+                                       np.full(self._na, s.armature_rate**2)])  # fmt: skip
         self._q_accel = np.concatenate([np.zeros(n), np.full(N_ARM, s.arm_acceleration_noise**2),
                                         np.full(2, s.pendulum_acceleration_noise**2),
-                                        np.zeros(N_ARM + self._nb)])  # fmt: skip
+                                        np.zeros(N_ARM + self._nb + self._na)])  # fmt: skip
         self._q_step = self._q_rate * self.dt + self._q_accel * self.dt**2
         self._damping = np.asarray(s.damping, dtype=float)
         self._coulomb = np.asarray(s.coulomb, dtype=float)
@@ -189,9 +203,15 @@ class ExtendedKalmanFilter(Estimator):
         self.z[: 2 * n] = x0
         std = np.concatenate([np.full(n, s.initial_position), np.full(n, s.initial_velocity),
                               np.full(N_ARM, max(s.initial_disturbance, 1e-9)),
-                              np.full(self._nb, s.frame_bias)])  # fmt: skip
+                              np.full(self._nb, s.frame_bias),
+                              np.full(self._na, s.armature)])  # fmt: skip
         self.P[:] = np.diag(std**2)
         self.u[:] = 0.0 if u0 is None else u0
+        if self._na:  # the compensation's loop gain A / (M + A) stays below 1
+            self.model.armature[:N_ARM] = self._armature0
+            M = pin.crba(self.model, self.data, self.z[self._q])
+            self._a_high[:] = np.diag(M)[:N_ARM]
+            self._acc[:] = 0.0
         self.t = self._t0 = float(t0)
         self._k = 0
         self.stats = EstimatorStats()
@@ -252,11 +272,26 @@ class ExtendedKalmanFilter(Estimator):
         return self.z[self._b]
 
     @property
+    def armature(self) -> np.ndarray:
+        """The estimated rotor inertia of the arm joints beyond the model's [kg m^2].
+
+        A view; empty unless :attr:`EkfSettings.armature` > 0.
+        """
+        return self.z[self._a]
+
+    @property
     def unmodelled_torque(self) -> np.ndarray:
-        """What acts on the arm joints beside the command, by the model: ``d - friction(v)``."""
+        """What acts on the arm joints beside the command, by the model.
+
+        ``d - friction(v)``, and with an estimated rotor inertia ``A`` also ``- A a`` at the
+        last step's acceleration ``a``: subtracted from the command, the plant's extra
+        inertia is driven as the controller's model would be.
+        """
         v = self.z[self.n : self.n + N_ARM]
         np.multiply(self._damping, v, out=self._comp)
         self._comp += self._coulomb * np.tanh(v / self.s.coulomb_velocity)
+        if self._na:
+            self._comp += self.z[self._a] * self._acc  # (the updates keep A in its bounds)
         np.subtract(self.z[self._d], self._comp, out=self._comp)
         return self._comp
 
@@ -319,6 +354,8 @@ class ExtendedKalmanFilter(Estimator):
             self._tau[:N_ARM] -= self._damping * va + self._coulomb * t
             self._slope[:] = self._damping + self._coulomb * (1.0 - t * t) / self.s.coulomb_velocity
         data = self.data
+        if self._na:  # the model's rotor inertia plus the estimated (never below none)
+            self.model.armature[:N_ARM] = np.maximum(self._armature0 + z[self._a], 0.0)
         pin.computeABADerivatives(self.model, data, q, v, self._tau)  # fills Minv (full)
         Fvq, Fvv, Fvd, Fqq, Fqv, Fqd = self._blocks
         np.multiply(data.ddq_dq, h, out=Fvq)
@@ -331,6 +368,11 @@ class ExtendedKalmanFilter(Estimator):
         Fqq.flat[:: n + 1] += 1.0
         np.multiply(Fvv, h, out=Fqv)
         np.multiply(Fvd, h, out=Fqd)
+        if self._na:  # (M + A) ddq = tau: d ddq / d A_j = -Minv e_j ddq_j
+            Fva = self._F[n : 2 * n, self._a]
+            np.multiply(data.Minv[:, :N_ARM], -h * data.ddq[:N_ARM], out=Fva)
+            np.multiply(Fva, h, out=self._F[:n, self._a])
+            self._acc[:] = data.ddq[:N_ARM]
         v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
         q += h * v
         np.matmul(self._F, self.P, out=self._tmp)
@@ -353,6 +395,8 @@ class ExtendedKalmanFilter(Estimator):
         self._streak[m] = 0
         K = PHt @ Sinv
         self.z += K @ innovation
+        if self._na:
+            np.clip(self.z[self._a], self._a_low, self._a_high, out=self.z[self._a])
         self.P -= K @ PHt.T
         np.add(self.P, self.P.T, out=self._tmp)  # keep it symmetric against round-off
         np.multiply(self._tmp, 0.5, out=self.P)
@@ -396,6 +440,8 @@ class ExtendedKalmanFilter(Estimator):
         self._streak[2] = 0
         K = PHt @ Sinv
         self.z += K @ innovation
+        if self._na:
+            np.clip(self.z[self._a], self._a_low, self._a_high, out=self.z[self._a])
         self.P -= K @ PHt.T
         np.add(self.P, self.P.T, out=self._tmp)
         np.multiply(self._tmp, 0.5, out=self.P)
@@ -407,5 +453,6 @@ def build_ekf(inputs: EstimatorInputs) -> ExtendedKalmanFilter:
     rate = {} if inputs.disturbance_rate is None else {"disturbance_rate": inputs.disturbance_rate}
     settings = EkfSettings(joint_noise=inputs.joint_noise, pendulum_noise=inputs.frame_noise,
                            damping=inputs.damping, coulomb=inputs.coulomb,
-                           frame_bias=inputs.frame_bias, **rate)  # fmt: skip
+                           frame_bias=inputs.frame_bias, armature=inputs.armature,
+                           **rate)  # fmt: skip
     return ExtendedKalmanFilter(inputs.model, settings, inputs.dt)

@@ -8,7 +8,7 @@ eight (the lab's configuration and pendulum, one play), by PMPC, MPC and LQR.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import LAB_PENDULUM
@@ -50,16 +50,20 @@ def _tasks() -> dict[str, dict]:
 SURVIVAL_TASKS: tuple[str, ...] = ("hold", "headline", "circle", "spiral", "eight")
 
 
+TUNINGS: tuple[str, ...] = ("estimator_disturbance_rate", "estimator_armature")
+"""The estimator's own settings a survival sweep may set on every run (by option name)."""
+
+
 def survival_spec(task: str, controller: str, seed: int,
-                  disturbance_rate: float | None = None) -> RunSpec:  # fmt: skip
+                  tuning: Mapping[str, float] | None = None) -> RunSpec:  # fmt: skip
     """The run of ``seed`` (its stress case: ``seed`` mod the number of cases).
 
     Args:
         task: One of :data:`SURVIVAL_TASKS`.
         controller: One of :data:`SURVIVAL_CONTROLLERS`.
         seed: The plant's and the sensors' seed.
-        disturbance_rate: The EKF's disturbance rate (its own tuning, on every run;
-            ``None``: the rig's) [N m / s^0.5].
+        tuning: Estimator settings of :data:`TUNINGS` on every run, by option name (the
+            controller's side: none is a plant's parameter).
 
     Raises:
         UnknownNameError: Unknown task or controller.
@@ -75,8 +79,10 @@ def survival_spec(task: str, controller: str, seed: int,
     if task == "eight":  # the lab's pendulum on the lab's eight, as the judge's rig slice
         settings.update(LAB_PENDULUM)
     settings.update(dict(case.get("settings", ())))
-    if disturbance_rate is not None:
-        settings["estimator_disturbance_rate"] = float(disturbance_rate)
+    for name, value in (tuning or {}).items():
+        if name not in TUNINGS:
+            raise UnknownNameError("survival tuning", name, TUNINGS)
+        settings[name] = float(value)
     fields.update({k: v for k, v in case.items() if k != "settings"})
     return RunSpec(controller=controller, noise_seed=seed, **tasks[task], **fields,
                    settings=tuple(settings.items()))  # fmt: skip
@@ -88,8 +94,8 @@ def stress_case(seed: int) -> str:
 
 
 def survival_grid(plants: int = 24, controllers: Sequence[str] = SURVIVAL_CONTROLLERS,
-                  tasks: Sequence[str] | None = None, disturbance_rate: float | None = None
-                  ) -> list[RunSpec]:  # fmt: skip
+                  tasks: Sequence[str] | None = None,
+                  tuning: Mapping[str, float] | None = None) -> list[RunSpec]:  # fmt: skip
     """``plants`` seeds x tasks x controllers (360 runs by default: each case twice).
 
     Raises:
@@ -98,5 +104,5 @@ def survival_grid(plants: int = 24, controllers: Sequence[str] = SURVIVAL_CONTRO
     if not (isinstance(plants, int) and plants >= 1):
         raise ParameterError("plants", plants, "an integer >= 1")
     names = tuple(_tasks()) if tasks is None else tuple(tasks)
-    return [survival_spec(t, c, s, disturbance_rate) for s in range(plants) for t in names
+    return [survival_spec(t, c, s, tuning) for s in range(plants) for t in names
             for c in controllers]  # fmt: skip

@@ -39,10 +39,15 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
     commits = sorted({str(c)[:8] for c in frame.get("provenance.git_commit", [])})
     names = [n for n in ("hold", "headline", "circle", "spiral", "eight")
              if n in set(frame["name"])]  # fmt: skip
-    rate = frame.get("settings.sensing.estimator_disturbance_rate")
-    rates = sorted({float(r) for r in rate.dropna()}) if rate is not None else []
-    tuning = (" The EKF's disturbance rate: " + ", ".join(f"{r:g}" for r in rates)
-              + " N m / s^0.5 (its own tuning, on every run).") if rates else ""  # fmt: skip
+    tuned = []
+    for name, what in (("estimator_disturbance_rate", "disturbance rate [N m / s^0.5]"),
+                       ("estimator_armature", "learned rotor inertia [kg m^2]")):
+        column = frame.get(f"settings.sensing.{name}")
+        values = sorted({float(v) for v in column.dropna()}) if column is not None else []
+        if values:
+            tuned.append(f"{what} {', '.join(f'{v:g}' for v in values)}")
+    tuning = (" The EKF's own tuning on every run: " + "; ".join(tuned) + ".") if tuned \
+        else ""  # fmt: skip
     lines = ["# Survival sweep: what the real arm may be, and the controller does not know", "",
              "Under `--rig lab` (the plant drawn per seed around the identified arm), each seed "
              f"with one stress case in turn; tasks: {', '.join(names)}. "

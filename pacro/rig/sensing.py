@@ -61,7 +61,8 @@ def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole
                            frame_noise=frame_angle_noise(tuned, pole_length),
                            disturbance_rate=sensing.estimator_disturbance_rate,
                            frame_bias=FRAME_BIAS if sensing.estimator_frame_bias is None
-                           else sensing.estimator_frame_bias, **friction)  # fmt: skip
+                           else sensing.estimator_frame_bias,
+                           armature=sensing.estimator_armature or 0.0, **friction)  # fmt: skip
 
 
 class EstimatedSensing:

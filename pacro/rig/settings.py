@@ -204,6 +204,9 @@ class SensingSettings:
         estimator_frame_bias: The EKF learns a constant bias of the frames' pole direction
             (markers off their sites, a base not level) of about this size, its own tuning
             (default: 0.01; 0: none) [rad].
+        estimator_armature: The EKF learns the arm joints' rotor inertia beyond the model's
+            (starting from none, about this size), and the compensation drives it as the
+            model would be; its own tuning (default: none) [kg m^2].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
@@ -234,6 +237,8 @@ class SensingSettings:
         low=0))  # [N m / s^0.5]
     estimator_frame_bias: float | None = field(default=None, metadata=option(
         low=0))  # [rad]
+    estimator_armature: float | None = field(default=None, metadata=option(
+        low=0))  # [kg m^2]
     compensate_disturbance: bool = field(default=True, metadata=option(
         flag="compensation/no-compensation"))
 
@@ -243,7 +248,8 @@ class SensingSettings:
         check_friction_name(self.estimator_friction, "estimator friction")
         _finite("marker_noise", self.marker_noise, 0.0)
         for name in ("estimator_joint_noise", "estimator_marker_noise",
-                     "estimator_disturbance_rate", "estimator_frame_bias"):
+                     "estimator_disturbance_rate", "estimator_frame_bias",
+                     "estimator_armature"):
             if getattr(self, name) is not None:
                 _finite(name, getattr(self, name), 0.0)
         if not (is_finite(self.marker_dropout) and 0 <= self.marker_dropout < 1):
@@ -268,7 +274,7 @@ class SensingSettings:
         """The controller sees MuJoCo's state (how an estimator would be used does not count)."""
         return replace(self, seed=0, estimator_friction=None, estimator_joint_noise=None,
                        estimator_marker_noise=None, estimator_disturbance_rate=None,
-                       estimator_frame_bias=None,
+                       estimator_frame_bias=None, estimator_armature=None,
                        compensate_disturbance=True) == SensingSettings()  # fmt: skip
 
     @property
