@@ -351,3 +351,48 @@ def test_it_learns_the_rotor_inertia_its_model_lacks_and_leaves_the_planners_alo
         mujoco.mj_step(m, d)
     np.testing.assert_allclose(f.armature, armature, atol=0.08)
     assert np.all(p.pin_model.armature == 0.0)  # the filter changed its own copy only
+
+
+def test_an_online_controller_takes_the_learned_inertia_into_its_model():
+    p = prepare(SetpointTask("x", 0.0, -1), RunConfig(duration=1.0))
+    c, model = p.controller, p.controller.factory.model
+    x0 = np.concatenate([p.q0, np.zeros(model.nv)])
+    c.reset(x0)
+    a0 = np.array(model.armature[:4])
+    running, data = c.problem.runningModels[0], c.problem.runningDatas[0]
+    u = np.ones(running.nu)
+    running.calc(data, x0, u)
+    before = np.array(data.xnext)
+    c.adapt_inertia(np.array([0.1, 0.2, -5.0, 0.0]))  # never below no inertia
+    np.testing.assert_allclose(model.armature[:4], np.maximum(a0 + [0.1, 0.2, -5.0, 0.0], 0.0))
+    running.calc(data, x0, u)
+    assert not np.allclose(data.xnext, before)  # the problem's dynamics see it
+    c.reset(x0)
+    np.testing.assert_array_equal(model.armature[:4], a0)
+
+
+def test_under_unmodelled_rotor_inertia_the_adapting_pmpc_tracks_better_and_smoother(
+        monkeypatch):  # fmt: skip
+    """The rig's drawn arm (its rotor inertia), a controller's model without any: a circle."""
+    from dataclasses import replace
+
+    from pacro.control import CircleTask, run
+    from pacro.control.mpc import MpcController
+    from pacro.rig.presets import LAB
+
+    task = CircleTask(radius=0.1, omega=1, plane="xz")
+    config = LAB.apply(RunConfig(duration=2.0))
+    config = replace(config, model=replace(config.model, friction="none"))
+
+    def go(armature):
+        return run(task, replace(config, sensing=replace(config.sensing,
+                                                         estimator_armature=armature)))
+
+    assert go(None).fell  # the inertia unlearned: the pendulum falls
+    adapted = go(0.2)
+    monkeypatch.delattr(MpcController, "adapt_inertia")
+    learned = go(0.2)  # the estimator learns it, the controller's model stays without
+    assert adapted.outcome == "balanced" and learned.outcome == "balanced"
+    a, b = adapted.metrics, learned.metrics
+    assert a.run_position_error_m < 0.85 * b.run_position_error_m
+    assert a.torque_rate_nm[0] < 0.6 * b.torque_rate_nm[0]

@@ -29,6 +29,10 @@ class SolveStats:
 class Controller(Protocol):
     """What the closed loop needs of a controller (built once, no allocation in the loop).
 
+    One that solves online may also take an estimator's learned rotor inertia into its own
+    model: ``adapt_inertia(extra)`` (:meth:`~pacro.control.mpc.MpcController.adapt_inertia`),
+    which the loop calls before each step when the estimator learns one.
+
     Attributes:
         stats: What its online solves did since the last reset (empty without any).
     """

@@ -100,6 +100,9 @@ class MpcController:
         self._nominal_weights = (np.arange(f + 1) / f)[:, None]  # j / f, as a column
         self._last_solve_step = n_total - 1 - int(self._offsets[-1])
         self._limits = factory.torque_limits  # the actuators' (plans keep a margin)
+        # The model's own rotor inertia, and the one in use (plus an estimate: adapt_inertia).
+        self._armature0 = np.array(factory.model.armature[:N_ARM])
+        self._armature = self._armature0.copy()
         self._iterations = solver.max_iterations
         self._warm_reg = solver.warm_regularization
         self._reg_decay = solver.regularization_decay
@@ -203,9 +206,22 @@ class MpcController:
         return xf
 
     # -- public API -------------------------------------------------------------------------
+    def adapt_inertia(self, extra: np.ndarray) -> None:
+        """Solve with the arm joints' rotor inertia raised by ``extra`` [kg m^2] (4 values).
+
+        An estimator's learned inertia beyond the model's (``Estimator.armature``): it enters
+        the problems' dynamics, their feedback gains and the delay's forecast, which share
+        the factory's Pinocchio model, from the next solve on. Never below no inertia;
+        :meth:`reset` returns to the model's own.
+        """
+        np.add(self._armature0, extra, out=self._armature)
+        np.maximum(self._armature, 0.0, out=self._armature)
+        self.factory.model.armature[:N_ARM] = self._armature
+
     def reset(self, x0: np.ndarray) -> None:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
         self.stats = SolveStats()
+        self.factory.model.armature[:N_ARM] = self._armature0
         self._step = 0
         self._u[:] = self.factory.u_ref[:N_ARM]
         self._solve(np.asarray(x0, dtype=float), 0, self.settings.solver.warmup_iterations,

@@ -55,6 +55,10 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     push_force = np.zeros((steps, 3))
     observer = loop.observer
     estimate = np.zeros((steps, nq + nv)) if observer is not None else None
+    # An estimated rotor inertia goes into the model of a controller that solves online (one
+    # with offline gains keeps them: the LQR).
+    armature = observer.filter.armature if observer is not None else np.zeros(0)
+    adapt = getattr(controller, "adapt_inertia", None) if armature.size else None
     seen = loop.reset(q0)
     controller.reset(loop.x.copy())
     n = steps
@@ -66,6 +70,8 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
             break
         if estimate is not None:
             estimate[k] = seen
+        if adapt is not None:
+            adapt(armature)
         u = controller.step(seen, float(t[k]))
         seen = loop.step(u)
         if loop.ended and loop.fell and loop.k == k:  # ended during this step

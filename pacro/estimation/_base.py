@@ -75,7 +75,7 @@ class Estimator(ABC):
        past (latency): how it is used is the estimator's (the EKF applies it at its own
        instant and re-propagates; the lab's observer applies it on arrival);
     4. :attr:`state` is read by the controller, :attr:`unmodelled_torque` by the
-       disturbance compensation;
+       disturbance compensation, :attr:`armature` by a controller that adapts its model;
     5. :meth:`apply` with the torques commanded to act from now.
 
     :meth:`reset` starts again at a known state. Implementations keep their arrays between
@@ -133,6 +133,15 @@ class Estimator(ABC):
         By default the estimated disturbance.
         """
         return self.disturbance
+
+    @property
+    def armature(self) -> np.ndarray:
+        """The estimated rotor inertia of the arm joints beyond the model's [kg m^2].
+
+        A view; empty when the estimator learns none. A controller that solves online takes
+        it into its own model (``adapt_inertia``).
+        """
+        return self.z[:0]
 
     @property
     def state(self) -> np.ndarray:

@@ -19,6 +19,12 @@ level: the capture's pole is not the model's). A biased frame alone cannot tell 
 tilt, but the dynamics can: a pole held tilted would fall, so a tilt that persists while the
 arm holds still is learned as bias, and the controller balances the pole itself, not its
 image.
+
+With ``armature`` > 0 it also carries ``A``, the rotor inertia of each arm joint beyond the
+model's, a slow random walk: the prediction is ``(M + A) ddq = tau``, so an arm that
+accelerates less than the model says for the torques it was given shows its inertia. The
+estimate (:attr:`ExtendedKalmanFilter.armature`) goes into the model of a controller that
+solves online; one that keeps its offline gains (the LQR) gains from the better estimate.
 """
 
 from __future__ import annotations
@@ -136,7 +142,7 @@ class ExtendedKalmanFilter(Estimator):
         self._q, self._v, self._d = slice(0, n), slice(n, 2 * n), slice(2 * n, 2 * n + N_ARM)
         self._b = slice(2 * n + N_ARM, 2 * n + N_ARM + self._nb)
         self._a = slice(2 * n + N_ARM + self._nb, self.nz)
-        self._acc = np.zeros(N_ARM)  # the arm's accelerations of the last step
+        self._arm = np.zeros(N_ARM)
         self._a_low = -self._armature0  # the joints' rotor inertia stays >= 0
         self._a_high = np.zeros(N_ARM)  # set at reset: each joint's own inertia there
         self._tau = np.zeros(n)
@@ -207,11 +213,10 @@ class ExtendedKalmanFilter(Estimator):
                               np.full(self._na, s.armature)])  # fmt: skip
         self.P[:] = np.diag(std**2)
         self.u[:] = 0.0 if u0 is None else u0
-        if self._na:  # the compensation's loop gain A / (M + A) stays below 1
+        if self._na:  # no more than each joint's own inertia here: beyond it is implausible
             self.model.armature[:N_ARM] = self._armature0
             M = pin.crba(self.model, self.data, self.z[self._q])
             self._a_high[:] = np.diag(M)[:N_ARM]
-            self._acc[:] = 0.0
         self.t = self._t0 = float(t0)
         self._k = 0
         self.stats = EstimatorStats()
@@ -275,23 +280,21 @@ class ExtendedKalmanFilter(Estimator):
     def armature(self) -> np.ndarray:
         """The estimated rotor inertia of the arm joints beyond the model's [kg m^2].
 
-        A view; empty unless :attr:`EkfSettings.armature` > 0.
+        A view; empty unless :attr:`EkfSettings.armature` > 0. The updates keep it within
+        ``[-A0, diag M(q0)]`` (no joint below no inertia).
         """
         return self.z[self._a]
 
     @property
     def unmodelled_torque(self) -> np.ndarray:
-        """What acts on the arm joints beside the command, by the model.
+        """What acts on the arm joints beside the command, by the model: ``d - friction(v)``.
 
-        ``d - friction(v)``, and with an estimated rotor inertia ``A`` also ``- A a`` at the
-        last step's acceleration ``a``: subtracted from the command, the plant's extra
-        inertia is driven as the controller's model would be.
+        The estimated rotor inertia is not in it: it enters the model of a controller that
+        solves online (:attr:`armature`), not the command.
         """
         v = self.z[self.n : self.n + N_ARM]
         np.multiply(self._damping, v, out=self._comp)
         self._comp += self._coulomb * np.tanh(v / self.s.coulomb_velocity)
-        if self._na:
-            self._comp += self.z[self._a] * self._acc  # (the updates keep A in its bounds)
         np.subtract(self.z[self._d], self._comp, out=self._comp)
         return self._comp
 
@@ -355,7 +358,8 @@ class ExtendedKalmanFilter(Estimator):
             self._slope[:] = self._damping + self._coulomb * (1.0 - t * t) / self.s.coulomb_velocity
         data = self.data
         if self._na:  # the model's rotor inertia plus the estimated (never below none)
-            self.model.armature[:N_ARM] = np.maximum(self._armature0 + z[self._a], 0.0)
+            np.add(self._armature0, z[self._a], out=self._arm)
+            self.model.armature[:N_ARM] = np.maximum(self._arm, 0.0, out=self._arm)
         pin.computeABADerivatives(self.model, data, q, v, self._tau)  # fills Minv (full)
         Fvq, Fvv, Fvd, Fqq, Fqv, Fqd = self._blocks
         np.multiply(data.ddq_dq, h, out=Fvq)
@@ -372,7 +376,6 @@ class ExtendedKalmanFilter(Estimator):
             Fva = self._F[n : 2 * n, self._a]
             np.multiply(data.Minv[:, :N_ARM], -h * data.ddq[:N_ARM], out=Fva)
             np.multiply(Fva, h, out=self._F[:n, self._a])
-            self._acc[:] = data.ddq[:N_ARM]
         v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
         q += h * v
         np.matmul(self._F, self.P, out=self._tmp)
