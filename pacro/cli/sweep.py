@@ -338,7 +338,7 @@ def sweep_paths(shapes: str, planes: str, radii: str | None, revolutions: str | 
                    "[default: the rig's].")
 @click.option("--estimator-armature", "armature", type=click.FloatRange(min=0), default=None,
               help="The EKF learns the rotor inertia beyond its model on every run, its own "
-                   "tuning [kg m^2] [default: the rig's, none].")
+                   "tuning [kg m^2] [default: the EKF's, 0.2].")
 @execution_options()
 @_handle_errors
 def sweep_survive(plants: int, controllers: str, tasks: str, disturbance_rate: float | None,

@@ -27,6 +27,12 @@ FRAME_BIAS = 0.01
 capture of a real pole gets wrong (markers a few millimetres off their sites over a spread of
 ~0.2 m, a base a degree off level), not from any plant."""
 
+ARMATURE = 0.2
+"""The rotor inertia beyond the model's the EKF learns by default, per arm joint [kg m^2]: its
+own tuning, the size of what a model can lack (the lab's WAM was identified at 0.06-0.41 kg m^2,
+a nominal model has none), not from any plant. A controller that solves online takes the
+estimate into its model."""
+
 JOINT_NOISE_FLOOR = 5e-5
 """The filter's joint noise when the readings have none [rad]: the one-step prediction of an
 exact reading is not exact (the plant is MuJoCo, not the planner's model)."""
@@ -62,7 +68,8 @@ def estimator_inputs(sensing: SensingSettings, model: pin.Model, dt: float, pole
                            disturbance_rate=sensing.estimator_disturbance_rate,
                            frame_bias=FRAME_BIAS if sensing.estimator_frame_bias is None
                            else sensing.estimator_frame_bias,
-                           armature=sensing.estimator_armature or 0.0, **friction)  # fmt: skip
+                           armature=ARMATURE if sensing.estimator_armature is None
+                           else sensing.estimator_armature, **friction)  # fmt: skip
 
 
 class EstimatedSensing:

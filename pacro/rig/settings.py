@@ -205,8 +205,8 @@ class SensingSettings:
             (markers off their sites, a base not level) of about this size, its own tuning
             (default: 0.01; 0: none) [rad].
         estimator_armature: The EKF learns the arm joints' rotor inertia beyond the model's
-            (starting from none, about this size), and the compensation drives it as the
-            model would be; its own tuning (default: none) [kg m^2].
+            (starting from none, about this size), and an online controller (MPC, PMPC)
+            solves with it; its own tuning (default: 0.2; 0: none) [kg m^2].
         compensate_disturbance: With an estimator: subtract the torque it says acts beside
             the command (disturbance minus modelled friction) from every command.
     """
