@@ -388,7 +388,7 @@ def test_under_unmodelled_rotor_inertia_the_adapting_pmpc_tracks_better_and_smoo
         return run(task, replace(config, sensing=replace(config.sensing,
                                                          estimator_armature=armature)))
 
-    assert go(None).fell  # the inertia unlearned: the pendulum falls
+    assert go(0.0).fell  # the inertia unlearned: the pendulum falls
     adapted = go(0.2)
     monkeypatch.delattr(MpcController, "adapt_inertia")
     learned = go(0.2)  # the estimator learns it, the controller's model stays without

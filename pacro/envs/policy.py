@@ -33,6 +33,12 @@ class MpcPolicy:
         self.env = env
         self.controller = self.prepared.controller
         self._nx = env.model.nq + env.model.nv
+        # As in pacro run-*: an online controller solves with the rotor inertia the rig's
+        # estimator learns.
+        observer = env.loop.observer
+        self._armature = observer.filter.armature if observer is not None else np.zeros(0)
+        self._adapt = getattr(self.controller, "adapt_inertia", None) \
+            if self._armature.size else None  # fmt: skip
 
     def reset(self, observation: np.ndarray) -> None:
         """Warm up the controller at the episode's known initial state, as ``pacro run-*`` does.
@@ -44,6 +50,8 @@ class MpcPolicy:
 
     def __call__(self, observation: np.ndarray, t: float) -> np.ndarray:
         """Arm torques for this observation at time ``t`` [s]."""
+        if self._adapt is not None:
+            self._adapt(self._armature)
         return self.controller.step(np.asarray(observation[: self._nx], dtype=float), t).copy()
 
 
