@@ -139,9 +139,12 @@ def test_the_survival_page_counts_failures_per_case_and_judges_the_goals():
 
     rows = [{"task": "setpoint", "distance": 0.0, "controller": "pmpc", "noise_seed": s,
              "outcome": "fell" if s == 1 else "balanced", "run_position_error_m": 3e-3,
-             "position_error_m": 3e-3, "provenance.git_commit": "abcdef12"}
+             "position_error_m": 3e-3, "provenance.git_commit": "abcdef12",
+             **{f"torque_rate_nm.j{j}": 0.1 * j * (s + 1) for j in range(1, 5)}}
             for s in range(3)]  # fmt: skip
     page = survival_page(pd.DataFrame(rows), ["pacro sweep survive --out x"])
+    # the balanced seeds 0 and 2: J4's 0.4 and 1.2 N m per step, their median
+    assert "| pmpc | hold | 1 of 3 | [0.06, 0.79] | 0.003 | 0.8 |" in page
     assert "| the drawn plant | 0 of 1 | - | - |" in page
     assert "| rotor inertia unmodelled (the draw's, 1x) | 1 of 1 |" in page
     assert "| pmpc: no fall or crash on any plant and task | 1 of 3 failed | not met |" in page

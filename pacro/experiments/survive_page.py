@@ -76,8 +76,12 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
             cells.append(", ".join("fell" if f else f"{float(e):.2g}" for f, e in zip(
                 part["failed"], part["run_position_error_m"], strict=True)) or "-")
         lines.append(f"| {case} | " + " | ".join(cells) + " |")
-    lines += ["", "## Per controller and task", "", "| controller | task | failed | P(fail) 95 % "
-              "| tip error, median of the balanced [m] |", "|---|---|---|---|---|"]
+    lines += ["", "## Per controller and task", "", "Torque change: each balanced run's "
+              "largest mean |delta tau| per 2 ms step over the joints, their median.", "",
+              "| controller | task | failed | P(fail) 95 % | tip error, median of the balanced [m] "
+              "| torque change, median of the balanced [N m per step] |",
+              "|---|---|---|---|---|---|"]  # fmt: skip
+    rates = [f"torque_rate_nm.j{j}" for j in range(1, 5)]
     for c in SURVIVAL_CONTROLLERS:
         for name in ("hold", "headline", "circle", "spiral", "eight"):
             part = frame[(frame["controller"] == c) & (frame["name"] == name)]
@@ -88,7 +92,10 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
             column = "run_position_error_m" if name == "hold" else "position_error_m"
             ok = part[~part["failed"]][column].astype(float)
             med = f"{np.median(ok):.3g}" if len(ok) else "-"
-            lines.append(f"| {c} | {name} | {k} of {n} | [{lo:.2f}, {hi:.2f}] | {med} |")
+            rate = part[~part["failed"]].reindex(columns=rates).astype(float).max(axis=1)
+            dtau = f"{np.median(rate):.3g}" if rate.notna().any() else "-"
+            lines.append(f"| {c} | {name} | {k} of {n} | [{lo:.2f}, {hi:.2f}] | {med} | "
+                         f"{dtau} |")
     lines += ["", "## Goals (issue 33, item 5)", "", "| goal | measured | verdict |",
               "|---|---|---|"]
     total = frame.groupby("controller")["failed"].agg(["sum", "count"])
