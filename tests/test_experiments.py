@@ -128,6 +128,21 @@ def test_execute_records_a_run_that_raises():
     assert 0 < record["host_probe_ms"] < 1e3  # the host's speed just before the run
 
 
+def test_a_runs_warnings_go_into_its_record_not_onto_the_sweeps_terminal(capfd):
+    import logging
+
+    # the standard configuration stretched: 5 mm beyond the reach, run with a warning
+    spec = RunSpec(task="setpoint", configuration="standard", controller="mpc", direction="x",
+                   distance=0.15, orientation=-1, duration=0.1, horizon=5, factor=1)
+    record = execute(spec)
+    assert record["status"] == "ok"
+    assert record["warnings"].startswith("target 1.264 m from the first joint")
+    assert "beyond the reach" not in capfd.readouterr().err
+    assert logging.getLogger("pacro").propagate  # as it was
+    assert execute(RunSpec(task="setpoint", direction="x", distance=0.1, orientation=-1,
+                           duration=0.1, horizon=5, factor=1))["warnings"] == ""
+
+
 def test_host_probe_times_a_fixed_workload():
     from pacro.experiments.probe import host_probe_ms
 

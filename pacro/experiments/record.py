@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import math
 import os
 import time
@@ -71,6 +72,20 @@ def failed_record(spec: RunSpec, error: str, wall_time_s: float | None = None,
             "host_probe_ms": host_probe, **flatten({"provenance": provenance()})}  # fmt: skip
 
 
+class _Warnings(logging.Handler):
+    """The warnings pacro logs during one run, each once, in order."""
+
+    def __init__(self) -> None:
+        super().__init__(logging.WARNING)
+        self.messages: dict[str, None] = {}
+
+    def emit(self, record: logging.LogRecord) -> None:
+        self.messages.setdefault(record.getMessage())
+
+    def text(self) -> str:
+        return " | ".join(self.messages)
+
+
 def execute(spec: RunSpec, save_root: str | None = None) -> dict:
     """Run one spec in this process and return its record; never raises for a failing run.
 
@@ -88,13 +103,22 @@ def execute(spec: RunSpec, save_root: str | None = None) -> dict:
     route_mujoco_warnings()
     probe = host_probe_ms()
     start = time.perf_counter()
+    # A run's warnings (a target a little beyond the reach, MuJoCo's) go into its record, not
+    # onto the sweep's terminal once per run.
+    logger, caught = logging.getLogger("pacro"), _Warnings()
+    propagate, logger.propagate = logger.propagate, False
+    logger.addHandler(caught)
     try:
         result = run(spec.build_task(), spec.run_config())
     except Exception as e:  # a sweep records any failure of a single run and goes on
         tb = traceback.extract_tb(e.__traceback__)[-1]
         where = f" ({os.path.basename(tb.filename)}:{tb.lineno})" if tb else ""
-        return failed_record(spec, f"{type(e).__name__}: {e}{where}",
-                             time.perf_counter() - start, probe)  # fmt: skip
+        return {**failed_record(spec, f"{type(e).__name__}: {e}{where}",
+                                time.perf_counter() - start, probe),
+                "warnings": caught.text()}  # fmt: skip
+    finally:
+        logger.removeHandler(caught)
+        logger.propagate = propagate
     if save_root is not None:
         save_run(result, os.path.join(save_root, spec.key), plots=False, host_probe_ms=probe)
-    return ok_record(spec, result.summary(), probe)
+    return {**ok_record(spec, result.summary(), probe), "warnings": caught.text()}
