@@ -265,6 +265,15 @@ def goal_lines(hold, track, sims, tests) -> list[str]:
     return rows
 
 
+def _versions(sims) -> str:
+    """The simulations' code version (commit and package fingerprint), as one sentence."""
+    made = [s["summary"].get("provenance", {}) for s in sims.values()]
+    commits = sorted({str(p.get("git_commit", "?"))[:8] for p in made})
+    prints = sorted({str(p.get("fingerprint", "?")) for p in made})
+    return (f" Simulations at code version {', '.join(commits)} (package fingerprint "
+            f"{', '.join(prints)}).")
+
+
 def _row(name: str, err, run_err, tilt, ranges, rates) -> str:
     rng = " / ".join(f"{lo:.3g}..{hi:.3g}" for lo, hi in ranges)
     return (f"| {name} | {err:.4g} | {run_err:.4g} | {tilt:.3g} | {rng} | "
@@ -287,7 +296,8 @@ def write_page(hold, track, lab4, ident, tests, comparisons, cmds, sims, params,
         "The lab's logs (shipped with pacro: `example:hold`, `example:eight`; CC BY 4.0, "
         "Wolf, Klink, Ploeger, TU "
         "Darmstadt 2023) read by `pacro log import`, checked with `pacro validate-log`, "
-        "identified with `pacro identify`, and the same tasks simulated under `--rig lab`.", "",
+        "identified with `pacro identify`, and the same tasks simulated under `--rig lab`."
+        + _versions(sims), "",
         "## Goals", "",
         *goal_lines(hold, track, sims, tests), "",
         "## The lab's two figures", "",
