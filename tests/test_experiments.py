@@ -449,6 +449,24 @@ def test_compare_matches_runs_and_counts_cells(tmp_path):
     assert "worse" not in text.split("\n")[0] and "1 of 2" in text and "(10.0x)" in text
 
 
+def test_two_sweeps_of_one_strategy_are_told_apart_by_their_code_versions(tmp_path):
+    import json as _json
+
+    from pacro.experiments.compare import compare, summary_table
+
+    for side, commit, statuses in (("new", "a" * 40, ["ok"] * 4),
+                                   ("old", "b" * 40, ["fell", "fell", "fell", "ok"])):
+        _fake_sweep(tmp_path / side / "survive", "fast", statuses, [0] * 4)
+        for f in (tmp_path / side / "survive" / "records").iterdir():
+            rec = _json.loads(f.read_text())
+            f.write_text(_json.dumps({**rec, "provenance.git_commit": commit}))
+    c = compare(tmp_path / "new" / "survive", tmp_path / "old" / "survive")
+    assert (c.name_a, c.name_b) == ("aaaaaaaa", "bbbbbbbb")
+    row = summary_table(c).iloc[0]  # each side its own column, not one over the other
+    assert row["P(fall) aaaaaaaa"].startswith("0.00") and row["P(fall) bbbbbbbb"].startswith(
+        "0.75")  # fmt: skip
+
+
 def test_compare_rejects_folders_without_common_runs(tmp_path):
     _fake_sweep(tmp_path / "a", "fast", ["ok"], [0])
     result = CliRunner().invoke(main, ["sweep", "compare", str(tmp_path / "a"),

@@ -64,9 +64,23 @@ class Comparison:
         return float(self.cells["solver_b_s"].sum() / self.cells["solver_a_s"].sum())
 
 
-def _label(frame: pd.DataFrame, folder: Path) -> str:
-    strategies = frame["strategy"].dropna().unique() if "strategy" in frame else []
-    return str(strategies[0]) if len(strategies) == 1 else folder.name
+def _one(frame: pd.DataFrame, column: str) -> str | None:
+    values = frame[column].dropna().unique() if column in frame else []
+    return str(values[0]) if len(values) == 1 else None
+
+
+def _labels(a: pd.DataFrame, b: pd.DataFrame, folder_a: Path, folder_b: Path
+            ) -> tuple[str, str]:  # fmt: skip
+    """Names for A and B that tell them apart.
+
+    Their strategies, else their folders' names, else their code versions (two sweeps of one
+    strategy at two commits), else ``A`` and ``B``.
+    """
+    for x, y in ((_one(a, "strategy"), _one(b, "strategy")), (folder_a.name, folder_b.name),
+                 (_one(a, "provenance.git_commit"), _one(b, "provenance.git_commit"))):
+        if x and y and x != y:
+            return (x[:8], y[:8]) if len(x) == 40 and len(y) == 40 else (x, y)
+    return "A", "B"
 
 
 def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
@@ -77,7 +91,7 @@ def compare(folder_a: str | Path, folder_b: str | Path) -> Comparison:
     """
     a, b = ResultStore(folder_a).load(), ResultStore(folder_b).load()
     try:
-        return compare_frames(a, b, _label(a, Path(folder_a)), _label(b, Path(folder_b)))
+        return compare_frames(a, b, *_labels(a, b, Path(folder_a), Path(folder_b)))
     except ValueError as e:
         raise OutputError(str(folder_b), f"no run in common with {folder_a}") from e
 
@@ -86,8 +100,10 @@ def compare_frames(a: pd.DataFrame, b: pd.DataFrame, name_a: str, name_b: str) -
     """Match the runs of two record tables by their settings (all but the strategy).
 
     Raises:
-        ValueError: The two share no run.
+        ValueError: The two share no run, or the names are one (the tables would mix them).
     """
+    if name_a == name_b:
+        raise ValueError(f"one name for both sides: {name_a!r}")
     if "solves" not in a:  # records without their solve count (hand-made)
         a = a.assign(solves=float("nan"))
     a = a.rename(columns={"host_probe_ms": "probe_a"})
