@@ -371,13 +371,9 @@ def test_an_online_controller_takes_the_learned_inertia_into_its_model():
     np.testing.assert_array_equal(model.armature[:4], a0)
 
 
-def test_under_unmodelled_rotor_inertia_pmpc_with_it_in_its_model_tracks_smoother(
+def test_under_unmodelled_rotor_inertia_the_adapting_pmpc_tracks_better_and_smoother(
         monkeypatch):  # fmt: skip
-    """The rig's drawn arm (its rotor inertia), a controller's model without any: a circle.
-
-    The learned inertia in PMPC's model against the same in its commands (A times the last
-    acceleration, what a controller without ``adapt_inertia`` gets): as accurate, smoother.
-    """
+    """The rig's drawn arm (its rotor inertia), a controller's model without any: a circle."""
     from dataclasses import replace
 
     from pacro.control import CircleTask, run
@@ -395,31 +391,8 @@ def test_under_unmodelled_rotor_inertia_pmpc_with_it_in_its_model_tracks_smoothe
     assert go(0.0).fell  # the inertia unlearned: the pendulum falls
     adapted = go(0.2)
     monkeypatch.delattr(MpcController, "adapt_inertia")
-    commanded = go(0.2)
-    assert adapted.outcome == "balanced" and commanded.outcome == "balanced"
-    a, b = adapted.metrics, commanded.metrics
-    assert a.run_position_error_m < 1.1 * b.run_position_error_m
-    assert np.all(np.asarray(a.torque_rate_nm[:2]) < 0.6 * np.asarray(b.torque_rate_nm[:2]))
-
-
-def test_a_controller_without_its_own_inertia_gets_the_learned_one_in_its_commands():
-    from pacro.control import SensingSettings
-    from pacro.rig import ClosedLoop
-
-    config = RunConfig(controller="lqr", duration=0.1,
-                       sensing=SensingSettings(estimator="ekf", estimator_armature=0.2))
-    p = prepare(SetpointTask("x", 0.0, -1), config)
-    loop = ClosedLoop(p.mj_model, 20, config.plant, config.sensing, config.disturbances,
-                      p.pin_model)  # fmt: skip
-    f = loop.observer.filter
-    rng = np.random.default_rng(0)
-    for in_command in (True, False):
-        loop.inertia_in_command = in_command
-        loop.reset(p.q0)
-        f.z[-4:] = 0.15  # a learned inertia (the filter's last four states)
-        for _ in range(5):
-            u = rng.normal(0.0, 5.0, 4)
-            expected = u - f.unmodelled_torque + (f.inertia_torque if in_command else 0.0)
-            loop.step(u)
-            np.testing.assert_allclose(loop.sent, expected, atol=1e-12)
-        assert np.abs(f.inertia_torque).max() > 0.01  # it acted, not zeros
+    learned = go(0.2)  # the estimator learns it, the controller's model stays without
+    assert adapted.outcome == "balanced" and learned.outcome == "balanced"
+    a, b = adapted.metrics, learned.metrics
+    assert a.run_position_error_m < 0.85 * b.run_position_error_m
+    assert a.torque_rate_nm[0] < 0.6 * b.torque_rate_nm[0]

@@ -55,11 +55,10 @@ def simulate(mj_model: mujoco.MjModel, controller: Controller, q0: np.ndarray,
     push_force = np.zeros((steps, 3))
     observer = loop.observer
     estimate = np.zeros((steps, nq + nv)) if observer is not None else None
-    # A learned rotor inertia goes into the model of a controller that solves online, into the
-    # commands of one with offline gains (the LQR).
+    # An estimated rotor inertia goes into the model of a controller that solves online (one
+    # with offline gains keeps them: the LQR).
     armature = observer.filter.armature if observer is not None else np.zeros(0)
     adapt = getattr(controller, "adapt_inertia", None) if armature.size else None
-    loop.inertia_in_command = adapt is None
     seen = loop.reset(q0)
     controller.reset(loop.x.copy())
     n = steps

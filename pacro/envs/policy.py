@@ -39,7 +39,6 @@ class MpcPolicy:
         self._armature = observer.filter.armature if observer is not None else np.zeros(0)
         self._adapt = getattr(self.controller, "adapt_inertia", None) \
             if self._armature.size else None  # fmt: skip
-        env.loop.inertia_in_command = self._adapt is None
 
     def reset(self, observation: np.ndarray) -> None:
         """Warm up the controller at the episode's known initial state, as ``pacro run-*`` does.

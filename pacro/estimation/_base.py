@@ -75,8 +75,7 @@ class Estimator(ABC):
        past (latency): how it is used is the estimator's (the EKF applies it at its own
        instant and re-propagates; the lab's observer applies it on arrival);
     4. :attr:`state` is read by the controller, :attr:`unmodelled_torque` by the
-       disturbance compensation, :attr:`armature` by a controller that adapts its model
-       (else :attr:`inertia_torque` by the compensation);
+       disturbance compensation, :attr:`armature` by a controller that adapts its model;
     5. :meth:`apply` with the torques commanded to act from now.
 
     :meth:`reset` starts again at a known state. Implementations keep their arrays between
@@ -140,21 +139,9 @@ class Estimator(ABC):
         """The estimated rotor inertia of the arm joints beyond the model's [kg m^2].
 
         A view; empty when the estimator learns none. A controller that solves online takes
-        it into its own model (``adapt_inertia``); for one that cannot, the loop adds
-        :attr:`inertia_torque` to its commands.
+        it into its own model (``adapt_inertia``).
         """
         return self.z[:0]
-
-    @property
-    def inertia_torque(self) -> np.ndarray:
-        """The torque the learned extra inertia takes at the last acceleration [N m].
-
-        Zeros when the estimator learns none (a read-only view).
-        """
-        return self._no_inertia
-
-    _no_inertia = np.zeros(N_ARM)
-    _no_inertia.flags.writeable = False
 
     @property
     def state(self) -> np.ndarray:

@@ -24,8 +24,7 @@ With ``armature`` > 0 it also carries ``A``, the rotor inertia of each arm joint
 model's, a slow random walk: the prediction is ``(M + A) ddq = tau``, so an arm that
 accelerates less than the model says for the torques it was given shows its inertia. The
 estimate (:attr:`ExtendedKalmanFilter.armature`) goes into the model of a controller that
-solves online; for one that keeps its offline gains (the LQR), ``A`` times the last step's
-acceleration is added to its commands (:attr:`ExtendedKalmanFilter.inertia_torque`).
+solves online; one that keeps its offline gains (the LQR) gains from the better estimate.
 """
 
 from __future__ import annotations
@@ -144,8 +143,6 @@ class ExtendedKalmanFilter(Estimator):
         self._b = slice(2 * n + N_ARM, 2 * n + N_ARM + self._nb)
         self._a = slice(2 * n + N_ARM + self._nb, self.nz)
         self._arm = np.zeros(N_ARM)
-        self._acc = np.zeros(N_ARM)  # the arm's accelerations of the last step
-        self._inertia = np.zeros(N_ARM)
         self._a_low = -self._armature0  # the joints' rotor inertia stays >= 0
         self._a_high = np.zeros(N_ARM)  # set at reset: each joint's own inertia there
         self._tau = np.zeros(n)
@@ -216,11 +213,10 @@ class ExtendedKalmanFilter(Estimator):
                               np.full(self._na, s.armature)])  # fmt: skip
         self.P[:] = np.diag(std**2)
         self.u[:] = 0.0 if u0 is None else u0
-        if self._na:  # each joint's own inertia bounds it: the command-side loop gain < 1
+        if self._na:  # no more than each joint's own inertia here: beyond it is implausible
             self.model.armature[:N_ARM] = self._armature0
             M = pin.crba(self.model, self.data, self.z[self._q])
             self._a_high[:] = np.diag(M)[:N_ARM]
-            self._acc[:] = 0.0
         self.t = self._t0 = float(t0)
         self._k = 0
         self.stats = EstimatorStats()
@@ -290,24 +286,11 @@ class ExtendedKalmanFilter(Estimator):
         return self.z[self._a]
 
     @property
-    def inertia_torque(self) -> np.ndarray:
-        """``A a``: the learned extra inertia at the last step's acceleration ``a`` [N m].
-
-        Added to the commands of a controller that keeps its own model (the LQR along its
-        plan), the plant's extra inertia is driven as that model would be. Zeros without
-        :attr:`armature`.
-        """
-        if self._na:
-            np.multiply(self.z[self._a], self._acc, out=self._inertia)
-        return self._inertia
-
-    @property
     def unmodelled_torque(self) -> np.ndarray:
         """What acts on the arm joints beside the command, by the model: ``d - friction(v)``.
 
         The estimated rotor inertia is not in it: it enters the model of a controller that
-        solves online (:attr:`armature`), or the command of one that cannot
-        (:attr:`inertia_torque`).
+        solves online (:attr:`armature`), not the command.
         """
         v = self.z[self.n : self.n + N_ARM]
         np.multiply(self._damping, v, out=self._comp)
@@ -393,7 +376,6 @@ class ExtendedKalmanFilter(Estimator):
             Fva = self._F[n : 2 * n, self._a]
             np.multiply(data.Minv[:, :N_ARM], -h * data.ddq[:N_ARM], out=Fva)
             np.multiply(Fva, h, out=self._F[:n, self._a])
-            self._acc[:] = data.ddq[:N_ARM]
         v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
         q += h * v
         np.matmul(self._F, self.P, out=self._tmp)

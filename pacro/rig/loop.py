@@ -105,10 +105,6 @@ class ClosedLoop:
         self._exact_actuation = self.actuator.exact and not self.actuator.delay
         self._pushes = push_schedule(mj_model, self.disturbances.pushes, steps)
         self._compensate = self.observer is not None and self.sensing.compensate_disturbance
-        self.inertia_in_command = True
-        """The learned extra rotor inertia acts through the commands (``A a`` added); the loop
-        of a controller that takes it into its own model sets this false."""
-        self._inertia = self._compensate and self.observer.filter.armature.size > 0
         self.x = np.zeros(nq + nv)
         self.sent = np.zeros(nu)
         self.applied = np.zeros(nu)
@@ -155,8 +151,6 @@ class ClosedLoop:
                              recorded=False)  # fmt: skip
         if self._compensate:  # cancel what the estimator says acts beside the command
             np.subtract(u, self.observer.filter.unmodelled_torque, out=self.sent)
-            if self._inertia and self.inertia_in_command:
-                self.sent += self.observer.filter.inertia_torque
         else:
             self.sent[:] = u
         u = self.sent
