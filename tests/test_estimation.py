@@ -147,18 +147,23 @@ def test_settings_are_validated(model):
         ExtendedKalmanFilter(model, dt=float("nan"))
 
 
-def test_it_tracks_mujocos_pendulum_and_learns_a_torque_bias():
-    bias = 0.5  # [N m] on every arm joint, unknown to the planner
-    p = prepare(SetpointTask("x", 0.1, -1), RunConfig(duration=3.0,
-                                                       plant=PlantSettings(torque_bias=bias)))
+def _plant_and_filter(task, plant, settings=None):
+    """A 3 s run's models, MuJoCo at rest at its start, an EKF and the controller reset there."""
+    p = prepare(task, RunConfig(duration=3.0, plant=plant))
     m, d = p.mj_model, mujoco.MjData(p.mj_model)
     d.qpos[:] = p.q0
     mujoco.mj_forward(m, d)
-    f = ExtendedKalmanFilter(p.pin_model, dt=DT)
-    rng = np.random.default_rng(0)
+    f = ExtendedKalmanFilter(p.pin_model, settings, dt=DT)
     x = np.concatenate([d.qpos, d.qvel])
     f.reset(x)
     p.controller.reset(x)
+    return p, m, d, f
+
+
+def test_it_tracks_mujocos_pendulum_and_learns_a_torque_bias():
+    bias = 0.5  # [N m] on every arm joint, unknown to the planner
+    p, m, d, f = _plant_and_filter(SetpointTask("x", 0.1, -1), PlantSettings(torque_bias=bias))
+    rng = np.random.default_rng(0)
     frame_noise, period, latency = 2e-3, 1 / 120, 0.008
     pending, next_frame, errors = [], period, []
     for k in range(1500):
@@ -328,16 +333,9 @@ def test_the_frame_bias_enters_the_direction_model_as_its_derivative(model):
 
 def test_it_learns_the_rotor_inertia_its_model_lacks_and_leaves_the_planners_alone():
     armature = 0.2  # [kg m^2] on every arm joint of the plant, none in the model
-    p = prepare(SetpointTask("x", 0.0, -1), RunConfig(duration=3.0,
-                                                       plant=PlantSettings(armature=armature)))
-    m, d = p.mj_model, mujoco.MjData(p.mj_model)
-    d.qpos[:] = p.q0
-    mujoco.mj_forward(m, d)
-    f = ExtendedKalmanFilter(p.pin_model, EkfSettings(armature=0.2), dt=DT)
+    p, m, d, f = _plant_and_filter(SetpointTask("x", 0.0, -1), PlantSettings(armature=armature),
+                                   EkfSettings(armature=0.2))  # fmt: skip
     rng = np.random.default_rng(4)
-    x = np.concatenate([d.qpos, d.qvel])
-    f.reset(x)
-    p.controller.reset(x)
     for k in range(1500):
         t = k * DT
         x = np.concatenate([d.qpos, d.qvel])

@@ -143,6 +143,7 @@ class ExtendedKalmanFilter(Estimator):
         self._b = slice(2 * n + N_ARM, 2 * n + N_ARM + self._nb)
         self._a = slice(2 * n + N_ARM + self._nb, self.nz)
         self._arm = np.zeros(N_ARM)
+        self._dda = np.zeros(N_ARM)  # -h ddq of the arm joints, for d ddq / d A
         self._a_low = -self._armature0  # the joints' rotor inertia stays >= 0
         self._a_high = np.zeros(N_ARM)  # set at reset: each joint's own inertia there
         self._tau = np.zeros(n)
@@ -374,7 +375,8 @@ class ExtendedKalmanFilter(Estimator):
         np.multiply(Fvd, h, out=Fqd)
         if self._na:  # (M + A) ddq = tau: d ddq / d A_j = -Minv e_j ddq_j
             Fva = self._F[n : 2 * n, self._a]
-            np.multiply(data.Minv[:, :N_ARM], -h * data.ddq[:N_ARM], out=Fva)
+            np.multiply(data.ddq[:N_ARM], -h, out=self._dda)
+            np.multiply(data.Minv[:, :N_ARM], self._dda, out=Fva)
             np.multiply(Fva, h, out=self._F[:n, self._a])
         v += h * data.ddq  # v first, then q with the new v (MuJoCo's Euler)
         q += h * v
