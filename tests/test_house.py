@@ -419,7 +419,7 @@ def test_the_run_page_names_the_strategy_and_the_rig(tmp_path):
     assert result.exit_code == 0, result.output
     page = (tmp_path / "index.html").read_text()
     assert "pmpc (fast)" in page and "pmpc ()" not in page
-    for row in ("<th>sensing</th>", "4 markers at 120 Hz, 8 ms late", "<th>estimator</th>",
+    for row in ("<th>sensing</th>", "4 markers at 120 Hz, 2 ms late", "<th>estimator</th>",
                 "ekf, friction modelled: identified", "uncertainty=lab",
                 "<th>plant drawn</th>", "from lab, seed 0: damping",
                 "actuation 1 steps, computation drawn from pmpc/setpoint"):

@@ -89,9 +89,9 @@ def test_the_rig_grid_sets_every_preset_value_explicitly():
     from pacro.experiments.rig import RIG_COMPUTE_DELAYS, RIG_LATENCIES, rig_grid
 
     grid = rig_grid()
-    # the preset's drawn delay is not one of the fixed delays studied: 9 runs more than with
-    # its former fixed 1 step
-    assert len(grid) == len({s.key for s in grid}) == 474
+    # the preset's drawn delay is not one of the fixed delays studied (9 runs more than with
+    # its former fixed 1 step), and its 2 ms latency one of the latencies scanned
+    assert len(grid) == len({s.key for s in grid}) == 510
     assert {s.pendulum_latency_s for s in grid} == set(RIG_LATENCIES)
     assert {s.compute_delay for s in grid} == {*RIG_COMPUTE_DELAYS, "drawn"}
     assert all(s.markers == 4 and ("plant_uncertainty", "lab") in s.settings

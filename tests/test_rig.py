@@ -9,10 +9,11 @@ from click.testing import CliRunner
 
 from pacro.cli import main
 from pacro.experiments.rig_page import derive, goal_rows, render_rig_page
+from pacro.rig import LAB_FRAME_LATENCY
 
 
-def _row(controller, distance=0.0, latency=0.008, delay="drawn", outcome="balanced", error=4e-4,
-         seed=0, task="setpoint", configuration="rotated", rate=0.5):
+def _row(controller, distance=0.0, latency=LAB_FRAME_LATENCY, delay="drawn", outcome="balanced",
+         error=4e-4, seed=0, task="setpoint", configuration="rotated", rate=0.5):
     return {"task": task, "configuration": configuration, "direction": "x", "orientation": -1,
             "distance": distance, "controller": controller, "pendulum_latency_s": latency,
             "compute_delay": delay, "noise_seed": seed, "outcome": outcome,

@@ -112,7 +112,14 @@ def test_the_survival_grid_gives_each_seed_one_thing_the_controller_does_not_kno
     from pacro.experiments.survive import STRESS_CASES, stress_case, survival_grid, survival_spec
 
     grid = survival_grid()
-    assert len(grid) == len({s.key for s in grid}) == 360  # 24 plants x 5 tasks x 3
+    # 24 plants x 5 tasks x 3, and the lab's combination holding on the first 6 plants
+    assert len(grid) == len({s.key for s in grid}) == 366
+    lab = [s.run_config() for s in grid if s.estimator == "luenberger"]
+    assert len(lab) == 6 and all(c.controller == "lqr" and c.sensing.estimator == "luenberger"
+                                 for c in lab)  # fmt: skip
+    assert all(s.distance == 0.0 for s in grid if s.estimator == "luenberger")
+    assert all(c.plant.uncertainty == "lab" and c.model.friction == "lab-wam" for c in lab)
+    assert len(survival_grid(3, controllers=("pmpc",))) == 15  # no LQR: no lab combination
     assert {stress_case(s) for s in range(12)} == set(STRESS_CASES) and len(STRESS_CASES) == 12
     unmodelled = survival_spec("hold", "pmpc", 3).run_config()  # 1.5x, absent from the model
     assert unmodelled.model.friction == "none" and unmodelled.plant.armature_scale == 1.5
@@ -142,7 +149,13 @@ def test_the_survival_page_counts_failures_per_case_and_judges_the_goals():
              "position_error_m": 3e-3, "provenance.git_commit": "abcdef12",
              **{f"torque_rate_nm.j{j}": 0.1 * j * (s + 1) for j in range(1, 5)}}
             for s in range(3)]  # fmt: skip
-    page = survival_page(pd.DataFrame(rows), ["pacro sweep survive --out x"])
+    lab = [{**rows[0], "controller": "lqr", "estimator": "luenberger", "noise_seed": s,
+            "outcome": "fell" if s == 1 else "balanced", "run_position_error_m": 2e-3}
+           for s in range(2)]  # fmt: skip
+    page = survival_page(pd.DataFrame(rows + lab), ["pacro sweep survive --out x"])
+    assert "balances the hold on the drawn plants, seeds 0-1 | 1 of 2 balance; whole-run tip " \
+        "error [m] 0.002, fell | not met |" in page
+    assert "| lqr | hold |" not in page  # the lab's combination stays out of the LQR's rows
     # the balanced seeds 0 and 2: J4's 0.4 and 1.2 N m per step, their median
     assert "| pmpc | hold | 1 of 3 | [0.06, 0.79] | 0.003 | 0.8 |" in page
     assert "| the drawn plant | 0 of 1 | - | - |" in page

@@ -16,7 +16,7 @@ from ..models import REPORT_CONFIGURATIONS
 from ..rig import get_preset, run_settings
 from .grid import REPORT_SETPOINTS, RunSpec, _unique
 
-RIG_LATENCIES: tuple[float, ...] = (0.0, 0.004, 0.008, 0.012, 0.016, 0.02)  # [s]
+RIG_LATENCIES: tuple[float, ...] = (0.0, 0.002, 0.004, 0.008, 0.012, 0.016, 0.02)  # [s]
 RIG_COMPUTE_DELAYS: tuple[int, ...] = (0, 1, 2, 5, 10)  # [steps]
 RIG_CONTROLLERS: tuple[str, ...] = ("mpc", "pmpc", "lqr")
 

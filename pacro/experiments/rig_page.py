@@ -204,6 +204,21 @@ def _estimator_table(frame: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def _preset_text() -> str:
+    """The preset's conditions, from the preset itself (the page never restates them)."""
+    base = rig_fields()
+    extra = dict(base.get("settings", ()))
+    return (f"Preset `--rig lab`: {base['markers']} markers at {base['pendulum_rate_hz']:g} Hz, "
+            f"{1e3 * base['marker_noise']:g} mm marker noise, "
+            f"{1e3 * base['pendulum_latency_s']:g} ms frame latency, {base['joint_noise']:g} rad "
+            f"joint noise, the plant drawn per seed (`--plant-uncertainty "
+            f"{extra.get('plant_uncertainty')}`), the controller's model `--friction "
+            f"{extra.get('friction')}`, torques {base['delay_steps']} step(s) late, computation "
+            f"delay {base['compute_delay']}, the estimator `{base['estimator']}` (with the "
+            f"{base['estimator_friction']} friction in its model) and its disturbance "
+            "compensation.")
+
+
 def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
     """The page's Markdown from the sweep's records."""
     controllers = [c for c in ("mpc", "pmpc", "lqr") if c in set(frame["controller"])]
@@ -214,15 +229,13 @@ def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
            f"{len(frame)} runs. Code fingerprint(s): "
            + ", ".join(f"`{k}` ({v})" for k, v in fps.items())
            + f". Host probe median {probe.median():.3f} ms (calm host ~0.10 ms).", "",
-           "Preset `--rig lab`: 4 markers at 120 Hz, 1 mm marker noise, 8 ms latency, 5e-4 rad "
-           "joint noise, identified damping and Coulomb friction in the plant only, torques one "
-           "step late, one step of computation delay, the EKF (with the identified friction in "
-           "its model) and its disturbance compensation. Judged on the true state. Tip errors: "
-           "the report's window (setpoints: last 0.6 s; paths: whole run), hold: whole run.",
+           _preset_text(), "Judged on the true state. Tip errors: the report's window "
+           "(setpoints: last 0.6 s; paths: whole run), hold: whole run.",
            "", "## Goals (issue 24)", "", "| goal | bound | measured | verdict |",
            "|---|---|---|---|"]  # fmt: skip
     out += [f"| {g} | {b} | {m} | {v} |" for g, b, m, v in goal_rows(frame)]
-    out += ["", "## Latency scan (computation delay 1 step)", "",
+    base = rig_fields()
+    out += ["", f"## Latency scan (computation delay {base['compute_delay']})", "",
             "Mean tip error over seeds (hold: whole run; others: the report's window); "
             "failures (fell, crashed, failed) counted.", ""]
     scan = frame[frame["preset_delay"] & frame["name"].isin(_TASKS)]
@@ -238,7 +251,8 @@ def render_rig_page(frame: pd.DataFrame, commands: list[str]) -> str:
     if not head.empty:
         values = [(f"{d} steps", head[head["compute_delay"].astype(str) == str(d)])
                   for d in RIG_COMPUTE_DELAYS]  # fmt: skip
-        out += ["## Computation delay (headline, 8 ms latency)", "",
+        out += [f"## Computation delay (headline, {1e3 * base['pendulum_latency_s']:g} ms "
+                "latency)", "",
                 _pivot("delay", values, controllers), ""]
     exp1 = frame[frame["preset_latency"] & frame["preset_delay"] & (frame["task"] == "setpoint")
                  & (frame["noise_seed"] == 0) & (frame["distance"].astype(float) > 0)]  # fmt: skip

@@ -93,10 +93,36 @@ def stress_case(seed: int) -> str:
     return list(STRESS_CASES)[seed % len(STRESS_CASES)]
 
 
+LAB_COMBINATION: dict[str, str] = {"controller": "lqr", "estimator": "luenberger"}
+"""The lab's own combination in pacro's terms: the LQR with the lab's observer."""
+LAB_COMBINATION_PLANTS = 6
+"""Drawn plants (seeds 0 ..) the lab's combination holds on, with no stress case."""
+
+
+def lab_combination_specs(plants: int = LAB_COMBINATION_PLANTS) -> list[RunSpec]:
+    """The lab's combination (:data:`LAB_COMBINATION`) on the hold under the rig.
+
+    One run per drawn plant, no stress case: item 5's "the lab's own combination balances the
+    hold".
+    """
+    fields = rig_fields("lab")
+    fields.update(LAB_COMBINATION)
+    return [RunSpec(noise_seed=seed, **rig_tasks()["hold"], **fields) for seed in range(plants)]
+
+
+def is_lab_combination(estimator: object) -> bool:
+    """Whether a record's estimator marks it as a run of the lab's combination."""
+    return estimator == LAB_COMBINATION["estimator"]
+
+
 def survival_grid(plants: int = 24, controllers: Sequence[str] = SURVIVAL_CONTROLLERS,
                   tasks: Sequence[str] | None = None,
                   tuning: Mapping[str, float] | None = None) -> list[RunSpec]:  # fmt: skip
-    """``plants`` seeds x tasks x controllers (360 runs by default: each case twice).
+    """``plants`` seeds x tasks x controllers, and the lab's combination on the hold.
+
+    Each stress case twice by default (360 runs); where the hold and the LQR are among them,
+    :func:`lab_combination_specs` on the first plants too (at most
+    :data:`LAB_COMBINATION_PLANTS`; 366 runs by default).
 
     Raises:
         ParameterError: ``plants`` < 1.
@@ -104,5 +130,8 @@ def survival_grid(plants: int = 24, controllers: Sequence[str] = SURVIVAL_CONTRO
     if not (isinstance(plants, int) and plants >= 1):
         raise ParameterError("plants", plants, "an integer >= 1")
     names = tuple(_tasks()) if tasks is None else tuple(tasks)
-    return [survival_spec(t, c, s, tuning) for s in range(plants) for t in names
-            for c in controllers]  # fmt: skip
+    specs = [survival_spec(t, c, s, tuning) for s in range(plants) for t in names
+             for c in controllers]  # fmt: skip
+    if "hold" in names and LAB_COMBINATION["controller"] in controllers:
+        specs += lab_combination_specs(min(plants, LAB_COMBINATION_PLANTS))
+    return specs

@@ -15,7 +15,13 @@ import pandas as pd
 from .._io import write_atomic
 from .rates import wilson
 from .store import ResultStore
-from .survive import STRESS_CASES, SURVIVAL_CONTROLLERS, stress_case
+from .survive import (
+    LAB_COMBINATION,
+    STRESS_CASES,
+    SURVIVAL_CONTROLLERS,
+    is_lab_combination,
+    stress_case,
+)
 
 HOLD_GOAL_M = 5e-3
 """Issue 33: the hold's whole-run tip error under each stress case [m]."""
@@ -36,6 +42,9 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
     frame = frame.assign(case=[stress_case(int(s)) for s in frame["noise_seed"]],
                          name=frame.apply(_task, axis=1),
                          failed=~frame["outcome"].isin(("balanced", "missed")))  # fmt: skip
+    lab = frame["estimator"].map(is_lab_combination) if "estimator" in frame else \
+        pd.Series(False, index=frame.index)  # fmt: skip
+    combination, frame = frame[lab], frame[~lab]
     commits = sorted({str(c)[:8] for c in frame.get("provenance.git_commit", [])})
     names = [n for n in ("hold", "headline", "circle", "spiral", "eight")
              if n in set(frame["name"])]  # fmt: skip
@@ -113,7 +122,23 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
                 f"{int(hold['failed'].sum())} of {len(hold)} holds fail"  # fmt: skip
             lines.append(f"| {c}: hold tip error <= 5e-3 m under every stress case | "
                          f"{measured} | {verdict} |")
+    lines += _combination_lines(combination)
     return "\n".join(lines) + "\n"
+
+
+def _combination_lines(part: pd.DataFrame) -> list[str]:
+    """The goal row of the lab's own combination on the hold (no stress case)."""
+    if part.empty:
+        return []
+    part = part.sort_values("noise_seed")
+    k, n = int(part["failed"].sum()), len(part)
+    errors = ", ".join("fell" if f else f"{float(e):.2g}" for f, e in zip(
+        part["failed"], part["run_position_error_m"], strict=True))  # fmt: skip
+    what = f"`--controller {LAB_COMBINATION['controller']} --estimator " \
+        f"{LAB_COMBINATION['estimator']}`"  # fmt: skip
+    return [f"| the lab's combination ({what}) balances the hold on the drawn plants, seeds "
+            f"0-{n - 1} | {n - k} of {n} balance; whole-run tip error [m] {errors} | "
+            f"{'met' if k == 0 else 'not met'} |"]
 
 
 def write_survival_page(store: ResultStore) -> Path | None:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 
 from ..exceptions import ParameterError, UnknownNameError
 from ..models import LAB_PENDULUM
+from ..rig import LAB_FRAME_LATENCY
 from .grid import RunSpec
 from .rig import rig_fields
 
@@ -92,7 +93,8 @@ def twin_ablation_grid(seeds: int = 3, unknowns: TwinUnknowns | None = None,
 
 
 CALIBRATION_LATENCIES: tuple[float, ...] = (0.0, 0.002, 0.004, 0.008)  # [s]
-"""Frame latencies tried on the hold: never measured on the rig (pacro's preset assumed 8 ms)."""
+"""Frame latencies tried on the hold: never measured on the rig (the preset assumed 8 ms before
+this calibration chose 2 ms, :data:`pacro.rig.LAB_FRAME_LATENCY`)."""
 CALIBRATION_MARKER_NOISES: tuple[float, ...] = (0.001, 0.003, 0.01)  # [m]
 """Marker noise scales tried: the lab expected up to 1 cm (``rig.md``); its filter stays
 tuned to 1 mm."""
@@ -107,7 +109,7 @@ class TwinUnknowns:
         marker_noise_m: Marker noise scale [m].
     """
 
-    latency_s: float = 0.008  # [s]
+    latency_s: float = LAB_FRAME_LATENCY  # [s]
     marker_noise_m: float = 0.001  # [m]
 
     def changes(self) -> dict[str, object]:

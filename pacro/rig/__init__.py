@@ -13,7 +13,7 @@ from .actuator import Actuator
 from .encoders import Sensor
 from .loop import ClosedLoop, route_mujoco_warnings
 from .mocap import NOISE_LAWS, MocapSettings, MotionCapture, line_direction
-from .presets import LAB, RIG_PRESETS, RigPreset, get_preset
+from .presets import LAB, LAB_FRAME_LATENCY, RIG_PRESETS, RigPreset, get_preset
 from .pushes import PUSH_BODIES, Disturbances, Push, push_schedule
 from .sensing import EstimatedSensing, frame_angle_noise
 from .settings import NO_ESTIMATOR, PlantSettings, SensingSettings, estimator_choices
@@ -21,6 +21,7 @@ from .vocabulary import SETTINGS_GROUPS, build_groups, run_settings
 
 __all__ = [
     "LAB",
+    "LAB_FRAME_LATENCY",
     "NOISE_LAWS",
     "NO_ESTIMATOR",
     "PUSH_BODIES",
