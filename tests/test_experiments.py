@@ -506,3 +506,20 @@ def test_compare_reports_a_malformed_record_in_one_line(tmp_path):
     assert result.exit_code == 2 and "broken.json: not a run record" in result.output
     assert "Traceback" not in result.output and len(result.output.strip().splitlines()) == 1
     assert not (tmp_path / "a" / "comparison.md").exists()
+
+
+def test_runs_of_another_estimator_are_not_paired_with_each_other(tmp_path):
+    import json as _json
+
+    from pacro.experiments.compare import compare
+
+    for side, statuses in (("new", ["ok"] * 4), ("old", ["fell"] * 4)):
+        _fake_sweep(tmp_path / side, "fast", statuses, [0] * 4)
+        for f in (tmp_path / side / "records").iterdir():
+            rec = _json.loads(f.read_text())
+            estimator = "luenberger" if side == "new" and rec["key"] == "fast3" else "ekf"
+            f.write_text(_json.dumps({**rec, "estimator": estimator,
+                                      "provenance.git_commit": side[0] * 40}))
+    c = compare(tmp_path / "new", tmp_path / "old")
+    # the lab's observer's run has no partner: 3 pairs, and 1 + 1 runs unpaired
+    assert c.summary.iloc[0].runs == 3 and c.unmatched == 2

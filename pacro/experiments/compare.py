@@ -22,7 +22,9 @@ from .store import ResultStore
 
 CELL = ["controller", "configuration", "horizon", "factor"]
 RUN = [*CELL, "task", "direction", "distance", "orientation", "plane", "radius", "revolutions",
-       "height", "beta", "preset", "pmpc_formulation", "joint_noise", "noise_seed"]  # fmt: skip
+       "height", "beta", "preset", "pmpc_formulation", "joint_noise", "noise_seed",
+       "reference", "estimator"]  # fmt: skip
+"""What names one run across two sweeps (a column missing from either side is left out)."""
 
 
 @dataclass(frozen=True)
