@@ -155,6 +155,7 @@ def test_the_survival_page_counts_failures_per_case_and_judges_the_goals():
     page = survival_page(pd.DataFrame(rows + lab), ["pacro sweep survive --out x"])
     assert "balances the hold on the drawn plants, seeds 0-1 | 1 of 2 balance; whole-run tip " \
         "error [m] 0.002, fell | not met |" in page
+    assert "5 runs (2 of them the lab's combination on the hold)" in page
     assert "| lqr | hold |" not in page  # the lab's combination stays out of the LQR's rows
     # the balanced seeds 0 and 2: J4's 0.4 and 1.2 N m per step, their median
     assert "| pmpc | hold | 1 of 3 | [0.06, 0.79] | 0.003 | 0.8 |" in page

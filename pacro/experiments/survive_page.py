@@ -60,7 +60,8 @@ def survival_page(frame: pd.DataFrame, commands: list[str]) -> str:
     lines = ["# Survival sweep: what the real arm may be, and the controller does not know", "",
              "Under `--rig lab` (the plant drawn per seed around the identified arm), each seed "
              f"with one stress case in turn; tasks: {', '.join(names)}. "
-             f"{len(frame)} runs, code version {', '.join(commits) or '-'}.{tuning}", "",
+             f"{len(frame) + len(combination)} runs ({len(combination)} of them the lab's "
+             f"combination on the hold), code version {', '.join(commits) or '-'}.{tuning}", "",
              "Made by:", "", "```bash", *commands, "```", "",
              "## Failed runs (fell or crashed) per stress case", "",
              "| stress case | " + " | ".join(SURVIVAL_CONTROLLERS) + " |",
