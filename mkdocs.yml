@@ -24,6 +24,7 @@ nav:
   - Real logs: logs.md
   - Seeing runs: seeing.md
   - Gymnasium: gym.md
+  - Real time: realtime.md
   - Extending pacro: extending.md
   - Design decisions: design.md
   - Benchmarks: benchmarks.md

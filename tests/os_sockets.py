@@ -23,32 +23,46 @@ def _address(hex_ip: str) -> str:
     return str(ipaddress.ip_address(packed))
 
 
-def listening(pids: list[int] | None = None) -> list[tuple[str, int]]:
-    """(address, port) of every listening TCP socket, or of those the processes ``pids`` own."""
-    inodes = None
-    if pids is not None:
-        inodes = set()
-        for pid in pids:
-            fd_dir = Path(f"/proc/{pid}/fd")
-            for fd in fd_dir.iterdir() if fd_dir.exists() else []:
-                try:
-                    target = os.readlink(fd)
-                except OSError:  # closed meanwhile
-                    continue
-                if target.startswith("socket:["):
-                    inodes.add(target[8:-1])
-    found = []
-    for table in ("/proc/net/tcp", "/proc/net/tcp6"):
-        if not Path(table).exists():
+def _inodes(pids: list[int]) -> set[str]:
+    inodes = set()
+    for pid in pids:
+        fd_dir = Path(f"/proc/{pid}/fd")
+        for fd in fd_dir.iterdir() if fd_dir.exists() else []:
+            try:
+                target = os.readlink(fd)
+            except OSError:  # closed meanwhile
+                continue
+            if target.startswith("socket:["):
+                inodes.add(target[8:-1])
+    return inodes
+
+
+def _rows(tables: tuple[str, ...], inodes: set[str] | None):
+    """(table, local address, port, state) of every socket in the kernel's tables."""
+    for table in tables:
+        path = Path(f"/proc/net/{table}")
+        if not path.exists():
             continue
-        for line in Path(table).read_text().splitlines()[1:]:
+        for line in path.read_text().splitlines()[1:]:
             cols = line.split()
             local, state, inode = cols[1], cols[3], cols[9]
-            if state != LISTEN or (inodes is not None and inode not in inodes):
+            if inodes is not None and inode not in inodes:
                 continue
             hex_ip, hex_port = local.split(":")
-            found.append((_address(hex_ip), int(hex_port, 16)))
-    return found
+            yield table, _address(hex_ip), int(hex_port, 16), state
+
+
+def listening(pids: list[int] | None = None) -> list[tuple[str, int]]:
+    """(address, port) of every listening TCP socket, or of those the processes ``pids`` own."""
+    inodes = None if pids is None else _inodes(pids)
+    return [(a, port) for _, a, port, state in _rows(("tcp", "tcp6"), inodes)
+            if state == LISTEN]  # fmt: skip
+
+
+def bound(pids: list[int]) -> list[tuple[str, str, int]]:
+    """(table, address, port) of every TCP and UDP socket the processes ``pids`` own, any state
+    (a UDP socket is bound without listening; a connected TCP socket has a local address too)."""
+    return [(t, a, port) for t, a, port, _ in _rows(("tcp", "tcp6", "udp", "udp6"), _inodes(pids))]
 
 
 def is_loopback(address: str) -> bool:

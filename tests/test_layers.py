@@ -11,9 +11,9 @@ ROOT = Path(pacro.__file__).parent
 LAYERS = {
     **dict.fromkeys(("exceptions", "_numbers", "_io", "_gl", "_provenance", "_dataclass_io",
                      "_vocabulary", "_registry", "__init__"), 0),
-    "models": 1, "validate": 2, "estimation": 2, "runs": 2, "tasks": 2,
+    "models": 1, "wire": 1, "validate": 2, "estimation": 2, "runs": 2, "tasks": 2,
     "rig": 3, "viz": 3, "logs": 3, "control": 4,
-    "experiments": 5, "envs": 5, "twin": 6, "cli": 7,
+    "experiments": 5, "envs": 5, "realtime": 5, "twin": 6, "cli": 7,
 }  # fmt: skip
 APART = {frozenset(("validate", "runs")), frozenset(("validate", "tasks")),
          frozenset(("validate", "estimation"))}  # same layer, and must not use each other

@@ -17,6 +17,7 @@ from .benchmark import benchmark
 from .judge import judge_command
 from .logs import identify_command, log_group, validate_log
 from .models import build_models
+from .realtime import robot_command, serve_command
 from .run import run_circle, run_figure_eight, run_setpoint, run_spiral, run_trajectory
 from .sweep import sweep
 from .twin import twin_command
@@ -38,7 +39,8 @@ def main(verbose: bool) -> None:
 
 for _command in (build_models, validate_models, run_setpoint, run_circle, run_spiral,
                  run_figure_eight, run_trajectory, benchmark, sweep, render, view, log_group,
-                 validate_log, identify_command, judge_command, twin_command):  # fmt: skip
+                 validate_log, identify_command, judge_command, twin_command, robot_command,
+                 serve_command):  # fmt: skip
     main.add_command(_command)
 
 if __name__ == "__main__":  # pragma: no cover

@@ -12,7 +12,7 @@ environment both use.
 from .actuator import Actuator
 from .encoders import Sensor
 from .loop import ClosedLoop, route_mujoco_warnings
-from .mocap import NOISE_LAWS, MocapSettings, MotionCapture, line_direction
+from .mocap import NOISE_LAWS, FrameMaker, MocapSettings, MotionCapture, line_direction
 from .presets import LAB, LAB_FRAME_LATENCY, RIG_PRESETS, RigPreset, get_preset
 from .pushes import PUSH_BODIES, Disturbances, Push, push_schedule
 from .sensing import EstimatedSensing, frame_angle_noise
@@ -22,6 +22,7 @@ from .vocabulary import SETTINGS_GROUPS, build_groups, run_settings
 __all__ = [
     "LAB",
     "LAB_FRAME_LATENCY",
+    "FrameMaker",
     "NOISE_LAWS",
     "NO_ESTIMATOR",
     "PUSH_BODIES",

@@ -98,6 +98,33 @@ def line_direction(points: np.ndarray, fractions: np.ndarray) -> np.ndarray:
     return d
 
 
+class FrameMaker:
+    """What a capture system's markers say of the pole, in the hinges' terms (built once).
+
+    The line through the markers (:func:`line_direction`) is the pole's direction; with the
+    arm's joint reading at the frame's time it gives the two hinge angles, in the frame the
+    hinges turn in. The simulated capture and a controller reading a real one share it.
+
+    Args:
+        model: The controller's Pinocchio model.
+    """
+
+    def __init__(self, model: pin.Model) -> None:
+        self.model, self.data = model, model.createData()
+        self._hinge = model.getJointId("pendulum_x")
+        self._q = pin.neutral(model)
+
+    def make(self, taken: float, points: np.ndarray, fractions: np.ndarray,
+             q_arm: np.ndarray, arrives: float) -> Frame:  # fmt: skip
+        """The frame of ``points`` (N x 3, at ``fractions`` of the pole) taken at ``taken``."""
+        d = line_direction(points, fractions)
+        self._q[: len(q_arm)] = q_arm
+        pin.forwardKinematics(self.model, self.data, self._q)
+        j = self._hinge
+        rotation = (self.data.oMi[self.model.parents[j]] * self.model.jointPlacements[j]).rotation
+        return Frame(taken, d, np.array(hinge_angles(rotation.T @ d)), arrives)
+
+
 class MotionCapture:
     """Frames of the pole's markers from the simulation's truth (built once).
 
@@ -112,10 +139,9 @@ class MotionCapture:
     """
 
     def __init__(self, settings: MocapSettings, model: pin.Model, dt: float) -> None:
-        self.s, self.model, self.data, self.dt = settings, model, model.createData(), dt
+        self.s, self.model, self.dt = settings, model, dt
         self._fractions = settings.fractions
-        self._hinge = model.getJointId("pendulum_x")
-        self._q = pin.neutral(model)
+        self._maker = FrameMaker(model)
         self._queue: deque = deque()
         self.frames_taken = self.frames_skipped = 0
         self.log: list[tuple[float, np.ndarray]] = []
@@ -176,9 +202,4 @@ class MotionCapture:
             if visible.sum() < 2 or len(set(f[visible])) < 2:
                 return None
         self.log.append((taken, points[visible]))
-        d = line_direction(points[visible], f[visible])
-        self._q[: len(q_arm)] = q_arm
-        pin.forwardKinematics(self.model, self.data, self._q)
-        j = self._hinge
-        rotation = (self.data.oMi[self.model.parents[j]] * self.model.jointPlacements[j]).rotation
-        return Frame(taken, d, np.array(hinge_angles(rotation.T @ d)), taken + s.latency_s)
+        return self._maker.make(taken, points[visible], f[visible], q_arm, taken + s.latency_s)

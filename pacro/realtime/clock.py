@@ -1,0 +1,84 @@
+"""A periodic schedule on the wall clock: ticks at absolute times, misses counted, never caught up.
+
+:class:`Ticker` waits for each tick ``start + k period`` (sleeping, then spinning the last
+``spin_s`` because a sleep on Linux wakes 50-100 us late). A tick that could only begin more
+than one period late is missed: :meth:`Ticker.wait` returns how many periods passed, so a
+plant steps its physics through them (time does not wait) while the loop runs once.
+"""
+
+from __future__ import annotations
+
+import time
+
+from .._numbers import is_finite
+from ..exceptions import ParameterError
+
+
+class Ticker:
+    """Ticks every ``period`` seconds from :meth:`start` on (``time.monotonic``).
+
+    Args:
+        period: Tick period [s].
+        spin_s: Busy-wait this long before each tick instead of sleeping [s].
+    """
+
+    def __init__(self, period: float, spin_s: float = 2e-4) -> None:
+        if not (is_finite(period) and period > 0):
+            raise ParameterError("period", period, "a positive number of seconds")
+        if not (is_finite(spin_s) and 0 <= spin_s < period):
+            raise ParameterError("spin_s", spin_s, f"in [0, {period})")
+        self.period, self.spin_s = float(period), float(spin_s)
+        self.t0 = time.monotonic()
+        self.k = 0
+        self.missed = 0
+
+    def start(self) -> None:
+        """Tick 0 is now."""
+        self.t0, self.k, self.missed = time.monotonic(), 0, 0
+
+    def now(self) -> float:
+        """Seconds since :meth:`start`."""
+        return time.monotonic() - self.t0
+
+    def wait(self) -> int:
+        """Wait for the next tick due; the periods since the last (more than 1: missed ticks).
+
+        :attr:`k` is then the index of the tick that began.
+        """
+        self.k += 1
+        due = self.t0 + self.k * self.period
+        late = time.monotonic() - due
+        skip = int(late // self.period) if late > self.period else 0
+        if skip:  # behind: those ticks are gone
+            self.missed += skip
+            self.k += skip
+            due += skip * self.period
+        rest = due - time.monotonic() - self.spin_s
+        if rest > 0:
+            time.sleep(rest)
+        while time.monotonic() < due:
+            pass
+        return 1 + skip
+
+
+class RunClock:
+    """Seconds since it was made (``time.monotonic``): a process's run clock for stamps."""
+
+    def __init__(self) -> None:
+        self.t0 = time.monotonic()
+
+    def __call__(self) -> float:
+        """Seconds since creation."""
+        return time.monotonic() - self.t0
+
+
+def check_seconds(settings: object, *names: str) -> None:
+    """Each field ``names`` of ``settings`` is a positive, finite number of seconds.
+
+    Raises:
+        ParameterError: The first that is not.
+    """
+    for name in names:
+        value = getattr(settings, name)
+        if not (is_finite(value) and value > 0):
+            raise ParameterError(name, value, "a positive number of seconds")

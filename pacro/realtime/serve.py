@@ -1,0 +1,244 @@
+"""``pacro serve``: the controller as its own process, on the robot's readings as they come.
+
+At every joint reading (the robot sends one per 2 ms tick) it runs the estimator (the
+reading, and the motion-capture frames that arrived since, each at its own time), applies the
+controller's policy to the estimate, subtracts the estimated disturbance (the rig's
+compensation) and sends the torques, stamped with the reading they answer. Frames of the
+pole's markers become the pole's direction and hinge angles here, with the controller's own
+model and its own joint readings (:class:`~pacro.rig.FrameMaker`): the robot sends only what a
+capture system measures.
+
+Nothing waits for anybody: a reading that does not come for ``watchdog_s`` stops the
+controller, which says so (``status``) and commands nothing more.
+"""
+
+from __future__ import annotations
+
+import queue
+import threading
+import time
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..models import N_ARM
+from ..rig import FrameMaker
+from ..rig.sensing import EstimatedSensing
+from ..wire import Gate, Link, Status, TorqueCommand, encode
+from .clock import check_seconds
+from .robot import bounds_of
+
+
+@dataclass(frozen=True)
+class ServeSettings:
+    """The controller side's behaviour on the wall clock.
+
+    Attributes:
+        watchdog_s: No joint reading for this long stops the controller [s].
+        start_timeout_s: Wait this long for the robot's first reading [s].
+        max_age_s: A reading or frame later than this beyond the fastest is stale [s].
+    """
+
+    watchdog_s: float = 0.020  # [s]
+    start_timeout_s: float = 60.0  # [s]
+    max_age_s: float = 0.05  # [s]
+
+    def __post_init__(self) -> None:
+        check_seconds(self, "watchdog_s", "start_timeout_s", "max_age_s")
+
+
+@dataclass
+class ServeRecord:
+    """What the controller side did, per reading it answered, and how it ended.
+
+    Attributes:
+        t: The readings' stamps [s].
+        estimate: The estimated state (q, v) the policy acted on.
+        tau: Torques sent [N m].
+        tick: Per reading, estimate + policy + send [s].
+        estimator: Per reading, the estimator's share [s].
+        reason: Why it stopped.
+        dropped: Per topic, the gate's counts.
+        skipped: Readings passed over because a newer one was already waiting.
+    """
+
+    t: np.ndarray
+    estimate: np.ndarray
+    tau: np.ndarray
+    tick: np.ndarray
+    estimator: np.ndarray
+    reason: str
+    dropped: dict[str, dict[str, int]]
+    skipped: int = 0
+
+
+class ControllerServer:
+    """The estimator and controller of a run behind a link (built once; :meth:`run`).
+
+    Args:
+        prepared: The run (:class:`~pacro.control.run.PreparedRun`): its controller, the
+            controller's model and the sensing settings its estimator is tuned with.
+        link: This side's link (connecting to the robot).
+        settings: Watchdog and staleness.
+        stop: Set it to end early (SIGINT, SIGTERM).
+    """
+
+    def __init__(self, prepared, link: Link, settings: ServeSettings | None = None,
+                 stop: threading.Event | None = None) -> None:  # fmt: skip
+        self.p, self.link = prepared, link
+        self.s = settings or ServeSettings()
+        self.stop = stop or threading.Event()
+        cfg = prepared.config
+        self.dt = float(cfg.mpc.sim_dt)
+        self.steps = prepared.target.t.size - 1
+        nq = prepared.pin_model.nq
+        self.sensing = EstimatedSensing(cfg.sensing, prepared.pin_model, nq, self.dt)
+        self.filter = self.sensing.filter
+        self.fractions = cfg.sensing.mocap().fractions
+        self.frames = FrameMaker(prepared.pin_model)
+        self.compensate = cfg.sensing.compensate_disturbance
+        self.limits = np.asarray(prepared.params.torque_limits, dtype=float)
+        bounds = bounds_of(prepared.mj_model, self.limits)
+        self.gates = {t: Gate(t, bounds, self.s.max_age_s) for t in ("joint_states", "markers")}
+        self._readings: queue.SimpleQueue = queue.SimpleQueue()
+        self._markers: deque = deque()
+        self._ended = threading.Event()
+        self._t0 = time.monotonic()
+        self.skipped = 0  # readings passed over because a newer one was waiting
+        self.x0 = np.concatenate([prepared.q0, np.zeros(prepared.pin_model.nv)])
+        armature = self.filter.armature
+        adapt = getattr(prepared.controller, "adapt_inertia", None)
+        self._adapt = adapt if armature.size else None
+        link.subscribe("joint_states", self._on_reading)
+        link.subscribe("markers", self._on_markers)
+        link.on_status(self._on_status)
+
+    def _clock(self) -> float:
+        return time.monotonic() - self._t0
+
+    def _on_reading(self, data: bytes, arrival: float) -> None:
+        msg = self.gates["joint_states"].admit(data, arrival)
+        if msg is not None:
+            self._readings.put(msg)
+
+    def _on_markers(self, data: bytes, arrival: float) -> None:
+        msg = self.gates["markers"].admit(data, arrival)
+        if msg is not None and len(msg.ids) == len(msg.markers) and max(msg.ids) < len(
+                self.fractions):  # fmt: skip
+            self._markers.append(msg)
+
+    def _on_status(self, msg: Status) -> None:
+        if msg.side == "robot" and msg.state == "ended":
+            self._ended.set()
+
+    def _status(self, state: str, level: int = 0, reason: str = "") -> None:
+        self.link.send_status(Status(self._clock(), "controller", state, level, reason))
+
+    def run(self) -> ServeRecord:
+        """Say ready, then answer every reading until the robot ends or the watchdog fires."""
+        n = self.steps + 1
+        t, est = np.zeros(n), np.zeros((n, 2 * self.p.pin_model.nq))
+        tau, tick, est_time = np.zeros((n, N_ARM)), np.zeros(n), np.zeros(n)
+        controller, f = self.p.controller, self.filter
+        for _ in range(2):  # one step of each at rest first: the first real one is not slower
+            controller.reset(self.x0.copy())
+            f.reset(self.x0, 0.0, np.zeros(N_ARM))
+            f.predict(self.dt) if f.uneven else f.predict()
+            f.update_joints(self.x0[:N_ARM])
+            controller.step(f.state, 0.0)
+        controller.reset(self.x0.copy())
+        f.reset(self.x0, 0.0, np.zeros(N_ARM))
+        history: deque = deque(maxlen=64)  # (stamp, q_arm): the joints when a frame was taken
+        waited = time.monotonic()
+        first = None
+        while first is None:  # ready, until the robot's first reading
+            self._status("ready")
+            try:
+                first = self._readings.get(timeout=0.05)
+            except queue.Empty:
+                if self.stop.is_set():
+                    return self._record(t, est, tau, tick, est_time, 0, "stopped (signal)")
+                if time.monotonic() - waited > self.s.start_timeout_s:
+                    return self._record(t, est, tau, tick, est_time, 0, "no robot came")
+        self._status("running")
+        reading, i, reason = first, 0, ""
+        stamp = first.stamp
+        sent = np.zeros(N_ARM)
+        while True:
+            begin = time.perf_counter()
+            last = stamp
+            stamp, q_arm = reading.stamp, reading.q
+            history.append((stamp, q_arm))
+            e0 = time.perf_counter()
+            frames = []
+            while self._markers and self._markers[0].stamp <= stamp:
+                m = self._markers.popleft()
+                frames.append(self.frames.make(m.stamp, m.markers, self.fractions[list(m.ids)],
+                                               _joints_at(history, m.stamp), stamp))
+            if f.uneven:
+                for frame in frames:
+                    f.predict(frame.arrives)
+                    f.update_capture(frame)
+                if i:
+                    f.predict(stamp)
+                    f.update_joints(q_arm)
+            else:
+                if i:  # one step of dt per tick the robot ran (more when it missed some)
+                    for _ in range(max(1, round((stamp - last) / self.dt))):
+                        f.predict()
+                    f.update_joints(q_arm)
+                for frame in frames:
+                    f.update_capture(frame)
+            x = f.state
+            e1 = time.perf_counter()
+            if self._adapt is not None:
+                self._adapt(f.armature)
+            u = controller.step(x, stamp)
+            if self.compensate:
+                np.subtract(u, f.unmodelled_torque, out=sent)
+            else:
+                sent[:] = u
+            np.clip(sent, -self.limits, self.limits, out=sent)
+            f.apply(sent)
+            self.link.publish("joint_commands", encode("joint_commands",
+                                                       TorqueCommand(stamp, sent.copy())))
+            if i < n:
+                t[i], est[i], tau[i] = stamp, x, sent
+                tick[i], est_time[i] = time.perf_counter() - begin, e1 - e0
+            i += 1
+            try:
+                reading = self._readings.get(timeout=self.s.watchdog_s)
+                while not self._readings.empty():  # behind: act on the newest reading
+                    reading = self._readings.get_nowait()
+                    self.skipped += 1
+            except queue.Empty:
+                if self._ended.is_set():
+                    reason = "the robot ended the run"
+                elif self.stop.is_set():
+                    reason = "stopped (signal)"
+                else:
+                    reason = f"no joint reading for {1e3 * self.s.watchdog_s:g} ms"
+                break
+            if self.stop.is_set():
+                reason = "stopped (signal)"
+                break
+        self._status("stopped", 0 if "robot ended" in reason else 1, reason)
+        return self._record(t, est, tau, tick, est_time, min(i, n), reason)
+
+    def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
+        return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
+                           {k: g.counts() for k, g in self.gates.items()}, self.skipped)
+
+
+def _joints_at(history: deque, stamp: float) -> np.ndarray:
+    """The arm's joint reading at ``stamp``, interpolated between the two around it."""
+    after = None
+    for s, q in reversed(history):
+        if s <= stamp:
+            if after is None or after[0] == s:
+                return q
+            w = (stamp - s) / (after[0] - s)
+            return q + w * (after[1] - q)
+        after = (s, q)
+    return history[0][1]

@@ -1,0 +1,124 @@
+"""``pacro robot`` and ``pacro serve`` as two real processes on the wall clock, and their faults.
+
+Short runs of the LQR on the hold under the rig, the watchdogs at 200 ms (a test host is
+busy; the defaults are 10 and 20 ms).
+"""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import os_sockets
+import pytest
+from click.testing import CliRunner
+
+from pacro.cli import main
+
+pytest.importorskip("zenoh")
+pytest.importorskip("rosbags")
+
+WATCHDOG = ["--watchdog", "0.2"]
+
+
+def _port() -> int:
+    return 7300 + (os.getpid() * 7 + int(time.monotonic() * 1000)) % 300
+
+
+def _start(side: str, port: int, out, *extra: str) -> subprocess.Popen:
+    return subprocess.Popen([sys.executable, "-m", "pacro.cli", side, "--port", str(port),
+                             "--out", str(out), *WATCHDOG, *extra],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"})  # fmt: skip
+
+
+def _wait_for(proc: subprocess.Popen, text: str, timeout: float = 60.0) -> str:
+    """Lines of ``proc`` up to one containing ``text``."""
+    seen = []
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        line = proc.stdout.readline()
+        if not line and proc.poll() is not None:
+            break
+        seen.append(line)
+        if text in line:
+            return "".join(seen)
+    raise AssertionError(f"{text!r} not seen: {''.join(seen)}")
+
+
+def _finish(proc: subprocess.Popen, timeout: float = 60.0) -> tuple[int, str]:
+    out, _ = proc.communicate(timeout=timeout)
+    return proc.returncode, out
+
+
+def test_the_pendulum_balances_with_the_controller_in_its_own_process(tmp_path):
+    port = _port()
+    robot = _start("robot", port, tmp_path / "r", "--duration", "1.5")
+    _wait_for(robot, "listening")
+    if os_sockets.AVAILABLE:  # the robot listens on loopback only, and binds nothing else
+        sockets = os_sockets.bound([robot.pid])
+        assert ("tcp", "127.0.0.1", port) in sockets
+        assert all(os_sockets.is_loopback(a) for _, a, _ in sockets), sockets
+    serve = _start("serve", port, tmp_path / "c", "--duration", "1.5")
+    code_r, out_r = _finish(robot)
+    code_c, out_c = _finish(serve)
+    assert code_r == 0, out_r
+    assert code_c == 0, out_c
+    summary = json.loads((tmp_path / "r" / "robot.json").read_text())
+    figures = summary["wall_clock"]
+    assert figures["outcome"] == "balanced" and figures["steps"] == 750
+    assert figures["run_position_error_m"] < 0.02  # a fall or a dead controller: far more
+    assert summary["settings"]["controller"] == "lqr"
+    served = json.loads((tmp_path / "c" / "controller.json").read_text())
+    assert served["reason"] == "the robot ended the run" and served["readings"] > 300
+
+
+def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whole(tmp_path):
+    port = _port()
+    robot = _start("robot", port, tmp_path / "r", "--duration", "3")
+    _wait_for(robot, "listening")
+    serve = _start("serve", port, tmp_path / "c", "--duration", "3")
+    _wait_for(serve, "serve:")
+    time.sleep(2.0)  # the run is under way (or the pendulum held by the robot, waiting)
+    serve.send_signal(signal.SIGKILL)
+    serve.wait(timeout=10)
+    code, out = _finish(robot)
+    assert "no command for 200 ms" in (tmp_path / "r" / "robot.json").read_text(), out
+    figures = json.loads((tmp_path / "r" / "robot.json").read_text())["wall_clock"]
+    assert figures["safe_hold_share"] > 0
+    assert any("safe-hold: no command" in what for _, what in figures["events"])
+    assert code in (0, 1)  # the pendulum may fall once nobody balances it: a result
+
+
+def test_a_silent_robot_stops_the_controller_and_sigterm_stops_both_cleanly(tmp_path):
+    port = _port()
+    robot = _start("robot", port, tmp_path / "r", "--duration", "4")
+    _wait_for(robot, "listening")
+    serve = _start("serve", port, tmp_path / "c", "--duration", "4")
+    _wait_for(serve, "serve:")
+    time.sleep(1.5)
+    robot.send_signal(signal.SIGSTOP)  # the robot hangs: no reading comes
+    try:
+        code_c, out_c = _finish(serve, timeout=30)
+    finally:
+        robot.send_signal(signal.SIGCONT)
+    assert code_c == 1 and "no joint reading for 200 ms" in out_c, out_c
+    assert (tmp_path / "c" / "controller.json").is_file()
+    robot.send_signal(signal.SIGTERM)
+    code_r, out_r = _finish(robot)
+    assert "stopped (signal)" in out_r or "fell" in out_r or "safe-hold" in out_r, out_r
+    assert (tmp_path / "r" / "robot.json").is_file() and (tmp_path / "r" / "robot.npz").is_file()
+
+
+def test_bad_link_options_are_one_line_errors_before_any_work(tmp_path):
+    for args, text in ((["robot", "--port", "0"], "port"),
+                       (["robot", "--host", "somewhere"], "IP address"),
+                       (["serve", "--peer", "nohost"], "HOST:PORT"),
+                       (["serve", "--watchdog", "0"], "watchdog"),
+                       (["robot", "--task", "orbit"], "hold")):  # fmt: skip
+        r = CliRunner().invoke(main, [*args, "--out", str(tmp_path / "x")])
+        assert r.exit_code == 2, (args, r.output)
+        assert text in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "x").exists()
