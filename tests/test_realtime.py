@@ -73,6 +73,18 @@ def test_the_pendulum_balances_with_the_controller_in_its_own_process(tmp_path):
     assert summary["settings"]["controller"] == "lqr"
     served = json.loads((tmp_path / "c" / "controller.json").read_text())
     assert served["reason"] == "the robot ended the run" and served["readings"] > 300
+    # every message is in the robot's MCAP, in ROS 2's layouts, and pacro reads it back
+    from pacro.wire.mcap import read_mcap
+
+    topics = [topic for topic, _, _ in read_mcap(tmp_path / "r" / "messages.mcap")]
+    # one reading per tick begun (a tick begun late steps the physics through the missed ones)
+    sent = topics.count("joint_states")
+    assert 750 - figures["missed_ticks"] - 1 <= sent <= 750 and topics.count("markers") >= 150
+    assert topics.count("joint_commands") > 300 and "status" in topics
+    r = CliRunner().invoke(main, ["log", "import", str(tmp_path / "r" / "messages.mcap"),
+                                  "--format", "pacro-mcap", "--out", str(tmp_path / "log")])
+    assert r.exit_code == 0, r.output
+    assert (tmp_path / "log" / "summary.json").is_file()
 
 
 def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whole(tmp_path):

@@ -111,3 +111,29 @@ def test_the_link_carries_messages_on_loopback_only():
     finally:
         controller.close()
         robot.close()
+
+
+def test_an_mcap_keeps_every_message_with_its_ros2_schema(tmp_path):
+    from mcap.reader import make_reader
+
+    from pacro.exceptions import LogFileError
+    from pacro.wire.mcap import McapRecorder, read_mcap
+
+    rec = McapRecorder()
+    for k in range(3):
+        rec.add("joint_states", encode("joint_states", JointReading(
+            0.002 * k, np.full(4, 0.1 * k), np.zeros(4))), 0.002 * k + 1e-4)  # fmt: skip
+    rec.add("status", encode("status", Status(0.0, "robot", "running")), 0.0)
+    path = rec.write(tmp_path / "m.mcap")
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    schemas = {s.name: s for s in summary.schemas.values()}
+    assert schemas["sensor_msgs/msg/JointState"].encoding == "ros2msg"
+    assert {c.topic for c in summary.channels.values()} == {"/pacro/joint_states",
+                                                           "/pacro/status"}
+    back = read_mcap(path)
+    assert [t for t, _, _ in back] == ["status", "joint_states", "joint_states", "joint_states"]
+    assert back[-1][2].q[0] == pytest.approx(0.2)
+    (tmp_path / "bad.mcap").write_bytes(b"not an mcap")
+    with pytest.raises(LogFileError):
+        read_mcap(tmp_path / "bad.mcap")

@@ -86,7 +86,8 @@ def _stop_on_signals() -> threading.Event:
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for a controller [s].")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Write the run's record here.")
+              default=None, help="Write the run's record here (robot.json, robot.npz and "
+              "messages.mcap: every message sent and received).")
 @_handle_errors
 def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_dir: Path | None,
                   **o: Any) -> None:  # fmt: skip
@@ -101,6 +102,7 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
     from ..realtime.clock import RunClock
     from ..realtime.report import robot_summary, write_robot_record
     from ..wire import Link, LinkSettings
+    from ..wire.mcap import McapRecorder
 
     link_settings = LinkSettings(host=o["host"], port=o["port"], listen=True)
     settings = RobotSettings(watchdog_s=watchdog, resume=not no_resume,
@@ -109,7 +111,8 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
         check_writable_dir(out_dir)
     task, prepared = _prepared(o)
     stop = _stop_on_signals()
-    link = Link(link_settings, RunClock(), ("joint_states", "markers", "status"))
+    recorder = McapRecorder(link_settings.namespace) if out_dir is not None else None
+    link = Link(link_settings, RunClock(), ("joint_states", "markers", "status"), recorder)
     try:
         click.echo(f"robot: listening on {link_settings.endpoint}; waiting for pacro serve")
         record = RobotStandIn(prepared, link, settings, stop).run()
@@ -119,6 +122,7 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
     if out_dir is not None:
         for path in write_robot_record(record, task, prepared, out_dir):
             click.echo(f"wrote {path}")
+        click.echo(f"wrote {recorder.write(out_dir / 'messages.mcap')}")
     if record.fell or not record.t.size:
         click.get_current_context().exit(EXIT_FAILED)
 

@@ -13,7 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from .._registry import lookup
-from . import lab_wam, pacro_log
+from . import lab_wam, pacro_log, pacro_mcap
 from ._base import RobotLog
 
 
@@ -34,6 +34,7 @@ class LogFormat:
 FORMATS: dict[str, LogFormat] = {
     lab_wam.NAME: LogFormat(lab_wam.read, reference_format="lab-wam"),
     pacro_log.NAME: LogFormat(pacro_log.read),
+    pacro_mcap.NAME: LogFormat(pacro_mcap.read),
 }
 """Log readers by format name."""
 

@@ -119,16 +119,18 @@ class Link:
         settings: Where to listen or what to dial.
         clock: The receiver's run clock (seconds), read on arrival.
         publishes: Topics this side sends (their publishers are declared at once).
+        recorder: A :class:`~pacro.wire.mcap.McapRecorder` that keeps every message this side
+            sends and receives.
 
     Raises:
         LinkError: The endpoint cannot be listened on (e.g. the port is in use).
     """
 
     def __init__(self, settings: LinkSettings, clock: Callable[[], float],
-                 publishes: tuple[str, ...] = ()) -> None:  # fmt: skip
+                 publishes: tuple[str, ...] = (), recorder=None) -> None:  # fmt: skip
         import zenoh
 
-        self.settings, self.clock = settings, clock
+        self.settings, self.clock, self.recorder = settings, clock, recorder
         try:
             self.session = zenoh.open(_config(settings))
         except zenoh.ZError as e:
@@ -156,13 +158,18 @@ class Link:
     def publish(self, topic: str, data: bytes) -> None:
         """Send ``data`` (a message's CDR) on ``topic``; dropped, never queued, when congested."""
         self._publisher(topic).put(data)
+        if self.recorder is not None:
+            self.recorder.add(topic, data, self.clock())
 
     def subscribe(self, topic: str, callback: Callable[[bytes, float], None]) -> None:
         """Call ``callback(data, arrival)`` for every message received on ``topic``."""
-        clock = self.clock
+        clock, recorder = self.clock, self.recorder
 
         def on_sample(sample) -> None:
-            callback(sample.payload.to_bytes(), clock())
+            data, arrival = sample.payload.to_bytes(), clock()
+            if recorder is not None:
+                recorder.add(topic, data, arrival)
+            callback(data, arrival)
 
         self._subscribers.append(self.session.declare_subscriber(self.settings.key(topic),
                                                                  on_sample))  # fmt: skip
