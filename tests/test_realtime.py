@@ -124,6 +124,25 @@ def test_a_silent_robot_stops_the_controller_and_sigterm_stops_both_cleanly(tmp_
     assert (tmp_path / "r" / "robot.json").is_file() and (tmp_path / "r" / "robot.npz").is_file()
 
 
+def test_a_restarted_robot_finds_the_controller_ready_again(tmp_path):
+    port = _port()
+    serve = _start("serve", port, tmp_path / "c", "--duration", "1", "--keep-serving")
+    _wait_for(serve, "serve:")
+    for run in (1, 2):  # the robot ends and starts again: its clock from 0, a new run
+        robot = _start("robot", port, tmp_path / f"r{run}", "--duration", "1")
+        code, out = _finish(robot)
+        assert code == 0, out
+        figures = json.loads((tmp_path / f"r{run}" / "robot.json").read_text())["wall_clock"]
+        assert figures["outcome"] == "balanced"
+    serve.send_signal(signal.SIGTERM)
+    code, out = _finish(serve)
+    assert code == 0, out
+    for run in (1, 2):
+        served = json.loads((tmp_path / "c" / f"run-{run}" / "controller.json").read_text())
+        assert served["reason"] == "the robot ended the run" and served["readings"] > 200
+        assert served["dropped"]["joint_states"]["out of order"] == 0  # the gates started over
+
+
 def test_bad_link_options_are_one_line_errors_before_any_work(tmp_path):
     for args, text in ((["robot", "--port", "0"], "port"),
                        (["robot", "--host", "somewhere"], "IP address"),

@@ -134,10 +134,12 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
               show_default=True, help="No joint reading for this long: stop commanding [s].")
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for the robot [s].")
+@click.option("--keep-serving", is_flag=True, help="After a run, wait for the next (a robot "
+              "restarted): records go to OUT/run-1, OUT/run-2, ...; SIGINT or SIGTERM ends.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Write the controller's record here.")
 @_handle_errors
-def serve_command(peer: str | None, watchdog: float, start_timeout: float,
+def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_serving: bool,
                   out_dir: Path | None, **o: Any) -> None:  # fmt: skip
     """The controller as a process: estimator and policy at every reading the robot sends.
 
@@ -157,14 +159,21 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float,
     _, prepared = _prepared(o)
     stop = _stop_on_signals()
     link = Link(link_settings, RunClock(), ("joint_commands", "status"))
+    runs = 0
     try:
         click.echo(f"serve: {prepared.config.controller} on {link_settings.endpoint}")
-        record = ControllerServer(prepared, link, settings, stop).run()
+        server = ControllerServer(prepared, link, settings, stop)
+        while True:
+            record = server.run()
+            runs += 1
+            click.echo(serve_summary(record))
+            if out_dir is not None:
+                folder = out_dir / f"run-{runs}" if keep_serving else out_dir
+                for path in write_serve_record(record, folder):
+                    click.echo(f"wrote {path}")
+            if not keep_serving or stop.is_set() or not record.t.size:
+                break
     finally:
         link.close()
-    click.echo(serve_summary(record))
-    if out_dir is not None:
-        for path in write_serve_record(record, out_dir):
-            click.echo(f"wrote {path}")
-    if "robot ended" not in record.reason:
+    if "robot ended" not in record.reason and not (keep_serving and stop.is_set()):
         click.get_current_context().exit(EXIT_FAILED)

@@ -147,8 +147,12 @@ class ControllerServer:
             f.predict(self.dt) if f.uneven else f.predict()
             f.update_joints(self.x0[:N_ARM])
             controller.step(f.state, 0.0)
-        controller.reset(self.x0.copy())
-        f.reset(self.x0, 0.0, np.zeros(N_ARM))
+        for gate in self.gates.values():  # a new run: the robot's clock starts again
+            gate.reset()
+        while not self._readings.empty():
+            self._readings.get_nowait()
+        self._markers.clear()
+        self._ended.clear()
         history: deque = deque(maxlen=64)  # (stamp, q_arm): the joints when a frame was taken
         waited = time.monotonic()
         first = None
@@ -161,6 +165,12 @@ class ControllerServer:
                     return self._record(t, est, tau, tick, est_time, 0, "stopped (signal)")
                 if time.monotonic() - waited > self.s.start_timeout_s:
                     return self._record(t, est, tau, tick, est_time, 0, "no robot came")
+        # Start where the robot is (a restarted controller joins a run under way): the arm at
+        # its reading, the pendulum upright and everything at rest until the filter knows more.
+        x_init = self.x0.copy()
+        x_init[:N_ARM] = first.q
+        controller.reset(x_init.copy())
+        f.reset(x_init, first.stamp, np.zeros(N_ARM))
         self._status("running")
         reading, i, reason = first, 0, ""
         stamp = first.stamp
