@@ -63,8 +63,11 @@ def _prepared(o: dict[str, Any]):
     from ..experiments.rig import rig_fields, rig_tasks
 
     fields = rig_fields(o["rig"])
-    spec = RunSpec(controller=o["controller"], **rig_tasks()[o["task"]], **fields,
-                   noise_seed=o["seed"], duration=o["duration"])  # fmt: skip
+    task = dict(rig_tasks()[o["task"]])
+    if o["task"] == "circle":  # looped: the rig sweep's speed (4 turns in 6 s), whatever long
+        task["revolutions"] = max(1, round(task["revolutions"] * o["duration"] / 6.0))
+    spec = RunSpec(controller=o["controller"], **task, **fields, noise_seed=o["seed"],
+                   duration=o["duration"])  # fmt: skip
     task = spec.build_task()
     return task, prepare(task, resolve_run(task, spec.run_config()))
 

@@ -1,0 +1,140 @@
+"""pacro's controller and the robot stand-in as two processes on the wall clock (issue 34).
+
+Run: python benchmarks/realtime.py [--duration 60] [--seeds 3] [--out benchmarks/results/realtime]
+
+Per task (hold, headline, circle looped) and seed: ``pacro robot`` and ``pacro serve`` under
+``--rig lab``, each its own process (the robot started first, pinned to core 0, the controller
+to core 1 where the machine has two), then the same run in process (``pacro.control.run`` of
+the robot's resolved settings) for the tip error the simulation predicts. Writes
+``README.md`` (figures and the goals table) and ``realtime.json`` beside the run folders.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+from pacro._io import write_atomic
+from pacro.control import load_settings, run
+from pacro.experiments import host_probe_ms
+
+ROOT = Path(__file__).resolve().parent.parent
+TASKS = ("hold", "headline", "circle")
+GOALS = {"tick_p99_ms": 0.5, "latency_p99_ms": 2.0, "missed_per_10k": 0.0, "estimator_ms": 0.2,
+         "error_ratio": 0.2}
+
+
+def _pinned(core: int) -> list[str]:
+    return ["taskset", "-c", str(core)] if os.cpu_count() and os.cpu_count() > 1 and \
+        subprocess.run(["which", "taskset"], capture_output=True).returncode == 0 else []
+
+
+def one(task: str, seed: int, duration: float, out: Path, port: int) -> dict:
+    common = ["--task", task, "--seed", str(seed), "--duration", str(duration), "--port",
+              str(port), "--controller", "lqr"]
+    env = {**os.environ, "PYTHONUNBUFFERED": "1"}
+    robot = subprocess.Popen([*_pinned(0), sys.executable, "-m", "pacro.cli", "robot", *common,
+                              "--out", str(out / "robot")], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True, env=env)
+    while "listening" not in (line := robot.stdout.readline()):
+        if not line and robot.poll() is not None:
+            raise RuntimeError(f"robot did not start: {robot.stdout.read()}")
+    serve = subprocess.Popen([*_pinned(1), sys.executable, "-m", "pacro.cli", "serve", *common,
+                              "--out", str(out / "controller")], stdout=subprocess.PIPE,
+                             stderr=subprocess.STDOUT, text=True, env=env)
+    r_out, _ = robot.communicate(timeout=duration + 300)
+    s_out, _ = serve.communicate(timeout=120)
+    write_atomic(out / "terminal.txt", r_out + "\n" + s_out)
+    robot_json = json.loads((out / "robot" / "robot.json").read_text())
+    served = json.loads((out / "controller" / "controller.json").read_text())
+    task_obj, settings = load_settings(out / "robot" / "robot.json")
+    sim = run(task_obj, settings)
+    wall = robot_json["wall_clock"]
+    return {"task": task, "seed": seed, "outcome": wall["outcome"],
+            "error_m": wall["run_position_error_m"],
+            "sim_error_m": float(sim.metrics.run_position_error_m), "sim_outcome": sim.outcome,
+            "missed_per_10k": wall["missed_per_10k"], "latency_ms": wall["latency_ms"],
+            "robot_work_ms": wall["work_ms"], "tick_ms": served["tick_ms"],
+            "estimator_ms": served["estimator_ms"], "safe_hold_share": wall["safe_hold_share"],
+            "dropped_commands": {k: v for k, v in wall["dropped"].items() if k != "admitted"},
+            "dropped_readings": served["dropped"], "skipped": served["skipped"]}
+
+
+def page(rows: list[dict], command: str, probe: float, commit: str) -> str:
+    def worst(key, sub):
+        return max(r[key][sub] for r in rows)
+
+    lines = ["# Real time: the controller beside the robot stand-in, on the wall clock", "",
+             f"Made by `{command}` at {commit}; host probe {probe:.3f} ms (calm ~0.10 ms). "
+             "Under `--rig lab`, the LQR (`pacro serve` serves the LQR only: MPC and PMPC need "
+             "the asynchronous solver, not built). The robot stand-in pinned to core 0, the "
+             "controller to core 1 (`taskset`); no real-time priority. The circle is looped at "
+             "the rig sweep's speed (4 turns per 6 s).", "",
+             "| task | seed | outcome | tip error, wall clock [m] | in process [m] | tick p50 / "
+             "p99 / max [ms] | reading -> torque p50 / p99 [ms] | estimator p50 [ms] | missed "
+             "per 10^4 | safe hold |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        t, lat = r["tick_ms"], r["latency_ms"]
+        lines.append(f"| {r['task']} | {r['seed']} | {r['outcome']} | {r['error_m']:.3g} | "
+                     f"{r['sim_error_m']:.3g} ({r['sim_outcome']}) | {t['p50']:.3f} / "
+                     f"{t['p99']:.3f} / {t['max']:.2f} | {lat['p50']:.3f} / {lat['p99']:.3f} | "
+                     f"{r['estimator_ms']['p50']:.3f} | {r['missed_per_10k']:.1f} | "
+                     f"{100 * r['safe_hold_share']:.2f} % |")
+    falls = sum(r["outcome"] != "balanced" for r in rows)
+    ratios = []
+    for task in TASKS:
+        part = [r for r in rows if r["task"] == task]
+        wall, sim = np.mean([r["error_m"] for r in part]), np.mean([r["sim_error_m"] for r in part])
+        ratios.append((task, wall, sim, abs(wall / sim - 1.0)))
+    est = float(np.median([r["estimator_ms"]["p50"] for r in rows]))
+    goals = [("no fall", f"{falls} of {len(rows)} fell", falls == 0),
+             ("LQR tick p99 <= 0.5 ms", f"worst {worst('tick_ms', 'p99'):.3f} ms",
+              worst("tick_ms", "p99") <= GOALS["tick_p99_ms"]),
+             ("LQR reading -> torque p99 <= 2 ms", f"worst {worst('latency_ms', 'p99'):.3f} ms",
+              worst("latency_ms", "p99") <= GOALS["latency_p99_ms"]),
+             ("LQR 0 missed ticks per 10^4", f"worst {max(r['missed_per_10k'] for r in rows):.1f}",
+              max(r["missed_per_10k"] for r in rows) == 0),
+             ("estimator median <= 0.2 ms per step", f"{est:.3f} ms", est <= GOALS["estimator_ms"]),
+             *((f"{task}: wall-clock tip error (mean of seeds) within 20 % of the in-process "
+                "simulation", f"{wall:.3g} m against {sim:.3g} m ({100 * d:.0f} %)",
+                d <= GOALS["error_ratio"]) for task, wall, sim, d in ratios)]
+    lines += ["", "## Goals (issue 34, item 5)", "", "| goal | measured | verdict |",
+              "|---|---|---|",
+              *(f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in goals),
+              "| MPC and PMPC on the wall clock; headline solve median <= 0.7 ms | not measured "
+              "(the asynchronous solver is not built) | not met |", ""]
+    return "\n".join(lines)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--duration", type=float, default=60.0)
+    ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "realtime")
+    a = ap.parse_args()
+    probe = host_probe_ms()
+    commit = subprocess.run(["git", "rev-parse", "--short=8", "HEAD"], capture_output=True,
+                            text=True, cwd=ROOT).stdout.strip() or "-"
+    rows = []
+    for task in TASKS:
+        for seed in range(a.seeds):
+            folder = a.out / "runs" / f"{task}-{seed}"
+            rows.append(one(task, seed, a.duration, folder, 7447 + len(rows)))
+            time.sleep(0.5)
+    command = "python benchmarks/realtime.py" + (f" --duration {a.duration:g}" if a.duration
+                                                 != 60 else "") + (f" --seeds {a.seeds}" if
+                                                                   a.seeds != 3 else "")
+    write_atomic(a.out / "realtime.json", json.dumps(rows, indent=2))
+    write_atomic(a.out / "README.md", page(rows, command, probe, commit))
+    print(f"wrote {a.out / 'README.md'}")
+
+
+if __name__ == "__main__":
+    main()
