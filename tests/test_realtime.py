@@ -73,6 +73,18 @@ def test_the_pendulum_balances_with_the_controller_in_its_own_process(tmp_path):
     assert summary["settings"]["controller"] == "lqr"
     served = json.loads((tmp_path / "c" / "controller.json").read_text())
     assert served["reason"] == "the robot ended the run" and served["readings"] > 300
+    # every message is in the robot's MCAP, in ROS 2's layouts, and pacro reads it back
+    from pacro.wire.mcap import read_mcap
+
+    topics = [topic for topic, _, _ in read_mcap(tmp_path / "r" / "messages.mcap")]
+    # one reading per tick begun (a tick begun late steps the physics through the missed ones)
+    sent = topics.count("joint_states")
+    assert 750 - figures["missed_ticks"] - 1 <= sent <= 750 and topics.count("markers") >= 150
+    assert topics.count("joint_commands") > 300 and "status" in topics
+    r = CliRunner().invoke(main, ["log", "import", str(tmp_path / "r" / "messages.mcap"),
+                                  "--format", "pacro-mcap", "--out", str(tmp_path / "log")])
+    assert r.exit_code == 0, r.output
+    assert (tmp_path / "log" / "summary.json").is_file()
 
 
 def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whole(tmp_path):
@@ -110,6 +122,25 @@ def test_a_silent_robot_stops_the_controller_and_sigterm_stops_both_cleanly(tmp_
     code_r, out_r = _finish(robot)
     assert "stopped (signal)" in out_r or "fell" in out_r or "safe-hold" in out_r, out_r
     assert (tmp_path / "r" / "robot.json").is_file() and (tmp_path / "r" / "robot.npz").is_file()
+
+
+def test_a_restarted_robot_finds_the_controller_ready_again(tmp_path):
+    port = _port()
+    serve = _start("serve", port, tmp_path / "c", "--duration", "1", "--keep-serving")
+    _wait_for(serve, "serve:")
+    for run in (1, 2):  # the robot ends and starts again: its clock from 0, a new run
+        robot = _start("robot", port, tmp_path / f"r{run}", "--duration", "1")
+        code, out = _finish(robot)
+        assert code == 0, out
+        figures = json.loads((tmp_path / f"r{run}" / "robot.json").read_text())["wall_clock"]
+        assert figures["outcome"] == "balanced"
+    serve.send_signal(signal.SIGTERM)
+    code, out = _finish(serve)
+    assert code == 0, out
+    for run in (1, 2):
+        served = json.loads((tmp_path / "c" / f"run-{run}" / "controller.json").read_text())
+        assert served["reason"] == "the robot ended the run" and served["readings"] > 200
+        assert served["dropped"]["joint_states"]["out of order"] == 0  # the gates started over
 
 
 def test_bad_link_options_are_one_line_errors_before_any_work(tmp_path):

@@ -63,8 +63,11 @@ def _prepared(o: dict[str, Any]):
     from ..experiments.rig import rig_fields, rig_tasks
 
     fields = rig_fields(o["rig"])
-    spec = RunSpec(controller=o["controller"], **rig_tasks()[o["task"]], **fields,
-                   noise_seed=o["seed"], duration=o["duration"])  # fmt: skip
+    task = dict(rig_tasks()[o["task"]])
+    if o["task"] == "circle":  # looped: the rig sweep's speed (4 turns in 6 s), whatever long
+        task["revolutions"] = max(1, round(task["revolutions"] * o["duration"] / 6.0))
+    spec = RunSpec(controller=o["controller"], **task, **fields, noise_seed=o["seed"],
+                   duration=o["duration"])  # fmt: skip
     task = spec.build_task()
     return task, prepare(task, resolve_run(task, spec.run_config()))
 
@@ -86,7 +89,8 @@ def _stop_on_signals() -> threading.Event:
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for a controller [s].")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Write the run's record here.")
+              default=None, help="Write the run's record here (robot.json, robot.npz and "
+              "messages.mcap: every message sent and received).")
 @_handle_errors
 def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_dir: Path | None,
                   **o: Any) -> None:  # fmt: skip
@@ -101,6 +105,7 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
     from ..realtime.clock import RunClock
     from ..realtime.report import robot_summary, write_robot_record
     from ..wire import Link, LinkSettings
+    from ..wire.mcap import McapRecorder
 
     link_settings = LinkSettings(host=o["host"], port=o["port"], listen=True)
     settings = RobotSettings(watchdog_s=watchdog, resume=not no_resume,
@@ -109,7 +114,8 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
         check_writable_dir(out_dir)
     task, prepared = _prepared(o)
     stop = _stop_on_signals()
-    link = Link(link_settings, RunClock(), ("joint_states", "markers", "status"))
+    recorder = McapRecorder(link_settings.namespace) if out_dir is not None else None
+    link = Link(link_settings, RunClock(), ("joint_states", "markers", "status"), recorder)
     try:
         click.echo(f"robot: listening on {link_settings.endpoint}; waiting for pacro serve")
         record = RobotStandIn(prepared, link, settings, stop).run()
@@ -119,6 +125,7 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
     if out_dir is not None:
         for path in write_robot_record(record, task, prepared, out_dir):
             click.echo(f"wrote {path}")
+        click.echo(f"wrote {recorder.write(out_dir / 'messages.mcap')}")
     if record.fell or not record.t.size:
         click.get_current_context().exit(EXIT_FAILED)
 
@@ -130,10 +137,12 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
               show_default=True, help="No joint reading for this long: stop commanding [s].")
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for the robot [s].")
+@click.option("--keep-serving", is_flag=True, help="After a run, wait for the next (a robot "
+              "restarted): records go to OUT/run-1, OUT/run-2, ...; SIGINT or SIGTERM ends.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Write the controller's record here.")
 @_handle_errors
-def serve_command(peer: str | None, watchdog: float, start_timeout: float,
+def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_serving: bool,
                   out_dir: Path | None, **o: Any) -> None:  # fmt: skip
     """The controller as a process: estimator and policy at every reading the robot sends.
 
@@ -153,14 +162,21 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float,
     _, prepared = _prepared(o)
     stop = _stop_on_signals()
     link = Link(link_settings, RunClock(), ("joint_commands", "status"))
+    runs = 0
     try:
         click.echo(f"serve: {prepared.config.controller} on {link_settings.endpoint}")
-        record = ControllerServer(prepared, link, settings, stop).run()
+        server = ControllerServer(prepared, link, settings, stop)
+        while True:
+            record = server.run()
+            runs += 1
+            click.echo(serve_summary(record))
+            if out_dir is not None:
+                folder = out_dir / f"run-{runs}" if keep_serving else out_dir
+                for path in write_serve_record(record, folder):
+                    click.echo(f"wrote {path}")
+            if not keep_serving or stop.is_set() or not record.t.size:
+                break
     finally:
         link.close()
-    click.echo(serve_summary(record))
-    if out_dir is not None:
-        for path in write_serve_record(record, out_dir):
-            click.echo(f"wrote {path}")
-    if "robot ended" not in record.reason:
+    if "robot ended" not in record.reason and not (keep_serving and stop.is_set()):
         click.get_current_context().exit(EXIT_FAILED)
