@@ -1,12 +1,14 @@
 """pacro's controller and the robot stand-in as two processes on the wall clock (issue 34).
 
-Run: python benchmarks/realtime.py [--duration 60] [--seeds 3] [--out benchmarks/results/realtime]
+Run: python benchmarks/realtime.py [--duration 60] [--seeds 3] [--controllers lqr,mpc,pmpc]
+[--out benchmarks/results/realtime]  (resumable: a run folder with its row.json is reused)
 
-Per task (hold, headline, circle looped) and seed: ``pacro robot`` and ``pacro serve`` under
-``--rig lab``, each its own process (the robot started first, pinned to core 0, the controller
-to core 1 where the machine has two), then the same run in process (``pacro.control.run`` of
-the robot's resolved settings) for the tip error the simulation predicts. Writes
-``README.md`` (figures and the goals table) and ``realtime.json`` beside the run folders.
+Per controller, task (hold, headline, circle looped) and seed: ``pacro robot`` and
+``pacro serve`` under ``--rig lab``, each its own process (the robot started first, pinned to
+core 0, the controller to core 1 where the machine has two), then the same run in process
+(``pacro.control.run`` of the robot's resolved settings) for the tip error the simulation
+predicts. Writes ``README.md`` (figures and the goals table) and ``realtime.json`` beside the
+run folders.
 """
 
 from __future__ import annotations
@@ -36,9 +38,18 @@ def _pinned(core: int) -> list[str]:
         subprocess.run(["which", "taskset"], capture_output=True).returncode == 0 else []
 
 
-def one(task: str, seed: int, duration: float, out: Path, port: int) -> dict:
+def one(controller: str, task: str, seed: int, duration: float, out: Path, port: int) -> dict:
+    """One pair of processes and the same run in process; reused when ``row.json`` exists."""
+    if (out / "row.json").is_file():
+        return json.loads((out / "row.json").read_text())
+    row = _one(controller, task, seed, duration, out, port)
+    write_atomic(out / "row.json", json.dumps(row, indent=2))
+    return row
+
+
+def _one(controller: str, task: str, seed: int, duration: float, out: Path, port: int) -> dict:
     common = ["--task", task, "--seed", str(seed), "--duration", str(duration), "--port",
-              str(port), "--controller", "lqr"]
+              str(port), "--controller", controller]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
     robot = subprocess.Popen([*_pinned(0), sys.executable, "-m", "pacro.cli", "robot", *common,
                               "--out", str(out / "robot")], stdout=subprocess.PIPE,
@@ -57,7 +68,8 @@ def one(task: str, seed: int, duration: float, out: Path, port: int) -> dict:
     task_obj, settings = load_settings(out / "robot" / "robot.json")
     sim = run(task_obj, settings)
     wall = robot_json["wall_clock"]
-    return {"task": task, "seed": seed, "outcome": wall["outcome"],
+    return {"controller": controller, "task": task, "seed": seed, "outcome": wall["outcome"],
+            "solves": served["solves"], "solve_ms": served["solve_ms"],
             "error_m": wall["run_position_error_m"],
             "sim_error_m": float(sim.metrics.run_position_error_m), "sim_outcome": sim.outcome,
             "missed_per_10k": wall["missed_per_10k"], "latency_ms": wall["latency_ms"],
@@ -68,48 +80,61 @@ def one(task: str, seed: int, duration: float, out: Path, port: int) -> dict:
 
 
 def page(rows: list[dict], command: str, probe: float, commit: str) -> str:
-    def worst(key, sub):
-        return max(r[key][sub] for r in rows)
-
+    controllers = list(dict.fromkeys(r["controller"] for r in rows))
     lines = ["# Real time: the controller beside the robot stand-in, on the wall clock", "",
              f"Made by `{command}` at {commit}; host probe {probe:.3f} ms (calm ~0.10 ms). "
-             "Under `--rig lab`, the LQR (`pacro serve` serves the LQR only: MPC and PMPC need "
-             "the asynchronous solver, not built). The robot stand-in pinned to core 0, the "
-             "controller to core 1 (`taskset`); no real-time priority. The circle is looped at "
-             "the rig sweep's speed (4 turns per 6 s).", "",
-             "| task | seed | outcome | tip error, wall clock [m] | in process [m] | tick p50 / "
-             "p99 / max [ms] | reading -> torque p50 / p99 [ms] | estimator p50 [ms] | missed "
-             "per 10^4 | safe hold |", "|---|---|---|---|---|---|---|---|---|---|"]
+             "Under `--rig lab`. The robot stand-in pinned to core 0, the controller to core 1 "
+             "(`taskset`), MPC's and PMPC's solver process beside it on core 1 at `nice` 10; "
+             "no real-time priority. The circle is looped at the rig sweep's speed (4 turns "
+             "per 6 s). In process: the same resolved settings by `pacro.control.run` (its "
+             "computation delay drawn from the measured solve times).", "",
+             "| controller | task | seed | outcome | tip error, wall clock [m] | in process [m] "
+             "| tick p50 / p99 / max [ms] | reading -> torque p50 / p99 [ms] | estimator p50 "
+             "[ms] | solves p50 / p99 [ms] | missed per 10^4 | safe hold |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        t, lat = r["tick_ms"], r["latency_ms"]
-        lines.append(f"| {r['task']} | {r['seed']} | {r['outcome']} | {r['error_m']:.3g} | "
-                     f"{r['sim_error_m']:.3g} ({r['sim_outcome']}) | {t['p50']:.3f} / "
-                     f"{t['p99']:.3f} / {t['max']:.2f} | {lat['p50']:.3f} / {lat['p99']:.3f} | "
-                     f"{r['estimator_ms']['p50']:.3f} | {r['missed_per_10k']:.1f} | "
-                     f"{100 * r['safe_hold_share']:.2f} % |")
-    falls = sum(r["outcome"] != "balanced" for r in rows)
-    ratios = []
-    for task in TASKS:
-        part = [r for r in rows if r["task"] == task]
-        wall, sim = np.mean([r["error_m"] for r in part]), np.mean([r["sim_error_m"] for r in part])
-        ratios.append((task, wall, sim, abs(wall / sim - 1.0)))
+        t, lat, sv = r["tick_ms"], r["latency_ms"], r["solve_ms"]
+        solves = f"{sv['p50']:.2f} / {sv['p99']:.2f}" if r["solves"] else "-"
+        lines.append(f"| {r['controller']} | {r['task']} | {r['seed']} | {r['outcome']} | "
+                     f"{r['error_m']:.3g} | {r['sim_error_m']:.3g} ({r['sim_outcome']}) | "
+                     f"{t['p50']:.3f} / {t['p99']:.3f} / {t['max']:.2f} | {lat['p50']:.3f} / "
+                     f"{lat['p99']:.3f} | {r['estimator_ms']['p50']:.3f} | {solves} | "
+                     f"{r['missed_per_10k']:.1f} | {100 * r['safe_hold_share']:.2f} % |")
+    goals = []
+    for c in controllers:
+        mine = [r for r in rows if r["controller"] == c]
+        falls = sum(r["outcome"] != "balanced" for r in mine)
+        tick = max(r["tick_ms"]["p99"] for r in mine)
+        lat = max(r["latency_ms"]["p99"] for r in mine)
+        missed = max(r["missed_per_10k"] for r in mine)
+        goals += [(f"{c}: no fall", f"{falls} of {len(mine)} fell", falls == 0),
+                  (f"{c}: tick p99 <= 0.5 ms", f"worst {tick:.3f} ms",
+                   tick <= GOALS["tick_p99_ms"]),
+                  (f"{c}: reading -> torque p99 <= 2 ms", f"worst {lat:.3f} ms",
+                   lat <= GOALS["latency_p99_ms"]),
+                  (f"{c}: 0 missed ticks per 10^4", f"worst {missed:.1f}", missed == 0)]
+        for task in TASKS:
+            part = [r for r in mine if r["task"] == task]
+            if not part:
+                continue
+            wall = np.mean([r["error_m"] for r in part])
+            sim = np.mean([r["sim_error_m"] for r in part])
+            d = abs(wall / sim - 1.0)
+            goals.append((f"{c}, {task}: wall-clock tip error (mean of {len(part)} seeds) "
+                          "within 20 % of the in-process simulation",
+                          f"{wall:.3g} m against {sim:.3g} m ({100 * d:.0f} %)",
+                          d <= GOALS["error_ratio"]))
+        head = [r for r in mine if r["task"] == "headline" and r["solves"]]
+        if head:
+            med = float(np.median([r["solve_ms"]["p50"] for r in head]))
+            goals.append((f"{c}: headline solve median <= 0.7 ms (H 20, f 4)", f"{med:.3f} ms",
+                          med <= 0.7))
     est = float(np.median([r["estimator_ms"]["p50"] for r in rows]))
-    goals = [("no fall", f"{falls} of {len(rows)} fell", falls == 0),
-             ("LQR tick p99 <= 0.5 ms", f"worst {worst('tick_ms', 'p99'):.3f} ms",
-              worst("tick_ms", "p99") <= GOALS["tick_p99_ms"]),
-             ("LQR reading -> torque p99 <= 2 ms", f"worst {worst('latency_ms', 'p99'):.3f} ms",
-              worst("latency_ms", "p99") <= GOALS["latency_p99_ms"]),
-             ("LQR 0 missed ticks per 10^4", f"worst {max(r['missed_per_10k'] for r in rows):.1f}",
-              max(r["missed_per_10k"] for r in rows) == 0),
-             ("estimator median <= 0.2 ms per step", f"{est:.3f} ms", est <= GOALS["estimator_ms"]),
-             *((f"{task}: wall-clock tip error (mean of seeds) within 20 % of the in-process "
-                "simulation", f"{wall:.3g} m against {sim:.3g} m ({100 * d:.0f} %)",
-                d <= GOALS["error_ratio"]) for task, wall, sim, d in ratios)]
+    goals.append(("estimator median <= 0.2 ms per step", f"{est:.3f} ms",
+                  est <= GOALS["estimator_ms"]))
     lines += ["", "## Goals (issue 34, item 5)", "", "| goal | measured | verdict |",
               "|---|---|---|",
-              *(f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in goals),
-              "| MPC and PMPC on the wall clock; headline solve median <= 0.7 ms | not measured "
-              "(the asynchronous solver is not built) | not met |", ""]
+              *(f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in goals), ""]
     return "\n".join(lines)
 
 
@@ -117,20 +142,23 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--seeds", type=int, default=3)
+    ap.add_argument("--controllers", default="lqr,mpc,pmpc")
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "realtime")
     a = ap.parse_args()
     probe = host_probe_ms()
     commit = subprocess.run(["git", "rev-parse", "--short=8", "HEAD"], capture_output=True,
                             text=True, cwd=ROOT).stdout.strip() or "-"
     rows = []
-    for task in TASKS:
-        for seed in range(a.seeds):
-            folder = a.out / "runs" / f"{task}-{seed}"
-            rows.append(one(task, seed, a.duration, folder, 7447 + len(rows)))
-            time.sleep(0.5)
-    command = "python benchmarks/realtime.py" + (f" --duration {a.duration:g}" if a.duration
-                                                 != 60 else "") + (f" --seeds {a.seeds}" if
-                                                                   a.seeds != 3 else "")
+    for controller in a.controllers.split(","):
+        for task in TASKS:
+            for seed in range(a.seeds):
+                folder = a.out / "runs" / f"{controller}-{task}-{seed}"
+                rows.append(one(controller, task, seed, a.duration, folder, 7447 + len(rows)))
+                time.sleep(0.5)
+    command = "python benchmarks/realtime.py" + "".join(
+        f" --{name} {value}" for name, value, default in (
+            ("duration", f"{a.duration:g}", "60"), ("seeds", str(a.seeds), "3"),
+            ("controllers", a.controllers, "lqr,mpc,pmpc")) if value != default)
     write_atomic(a.out / "realtime.json", json.dumps(rows, indent=2))
     write_atomic(a.out / "README.md", page(rows, command, probe, commit))
     print(f"wrote {a.out / 'README.md'}")

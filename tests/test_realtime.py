@@ -12,6 +12,7 @@ import sys
 import time
 
 import os_sockets
+import psutil
 import pytest
 from click.testing import CliRunner
 
@@ -85,6 +86,26 @@ def test_the_pendulum_balances_with_the_controller_in_its_own_process(tmp_path):
                                   "--format", "pacro-mcap", "--out", str(tmp_path / "log")])
     assert r.exit_code == 0, r.output
     assert (tmp_path / "log" / "summary.json").is_file()
+
+
+def test_mpc_solves_in_a_process_of_its_own_beside_the_loop(tmp_path):
+    port = _port()
+    robot = _start("robot", port, tmp_path / "r", "--duration", "1.5", "--controller", "mpc")
+    _wait_for(robot, "listening")
+    serve = _start("serve", port, tmp_path / "c", "--duration", "1.5", "--controller", "mpc")
+    _wait_for(serve, "serve:")  # printed once the solver process is up
+    children = psutil.Process(serve.pid).children(recursive=True)
+    assert children  # the solver's process
+    code_r, out_r = _finish(robot)
+    code_c, out_c = _finish(serve)
+    assert code_r == 0, out_r
+    assert code_c == 0, out_c
+    figures = json.loads((tmp_path / "r" / "robot.json").read_text())["wall_clock"]
+    assert figures["outcome"] == "balanced" and figures["run_position_error_m"] < 0.02
+    served = json.loads((tmp_path / "c" / "controller.json").read_text())
+    # one solve per control period (8 ms at f 4) at most, and far more than one in 1.5 s
+    assert 20 < served["solves"] <= 1.5 / 0.008 + 2
+    assert not any(c.is_running() and c.status() != psutil.STATUS_ZOMBIE for c in children)
 
 
 def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whole(tmp_path):

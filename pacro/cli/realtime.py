@@ -13,9 +13,9 @@ import click
 from ._errors import EXIT_FAILED, _handle_errors
 
 TASKS = ("hold", "headline", "circle", "spiral")
-SERVED = ("lqr",)
-"""Controllers ``pacro serve`` runs on the wall clock (MPC and PMPC need the asynchronous
-solver, not built yet)."""
+SERVED = ("lqr", "mpc", "pmpc")
+"""Controllers ``pacro serve`` runs on the wall clock (MPC and PMPC with their solver in a
+process of its own)."""
 
 
 def _run_options(func: Callable[..., Any]) -> Callable[..., Any]:
@@ -159,13 +159,18 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_
     settings = ServeSettings(watchdog_s=watchdog, start_timeout_s=start_timeout)
     if out_dir is not None:
         check_writable_dir(out_dir)
-    _, prepared = _prepared(o)
+    task, prepared = _prepared(o)
     stop = _stop_on_signals()
+    solver = None
+    if prepared.config.controller in ("mpc", "pmpc"):
+        from ..realtime.solver import SolverProcess
+
+        solver = SolverProcess(task, prepared.config, prepared.config.mpc.horizon)
     link = Link(link_settings, RunClock(), ("joint_commands", "status"))
     runs = 0
     try:
         click.echo(f"serve: {prepared.config.controller} on {link_settings.endpoint}")
-        server = ControllerServer(prepared, link, settings, stop)
+        server = ControllerServer(prepared, link, settings, stop, solver)
         while True:
             record = server.run()
             runs += 1
@@ -178,5 +183,7 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_
                 break
     finally:
         link.close()
+        if solver is not None:
+            solver.close()
     if "robot ended" not in record.reason and not (keep_serving and stop.is_set()):
         click.get_current_context().exit(EXIT_FAILED)

@@ -127,7 +127,7 @@ class MpcController:
             # Nodes per policy: those until the next solution acts, and one; slots: solutions
             # in flight (one solve every f steps, each acting `delay` steps later). Same count.
             slots = top // f + 2
-            self._policies = [_Policy(f, slots, self.nu, nx, ndx) for _ in range(slots)]
+            self._policies = [Policy(f, slots, self.nu, nx, ndx) for _ in range(slots)]
             # (slot, step it acts from, step its plan starts at)
             self._pending: deque[tuple[int, int, int]] = deque()
             self._active, self._active_start = 0, 0
@@ -218,6 +218,23 @@ class MpcController:
         np.maximum(self._armature, 0.0, out=self._armature)
         self.factory.model.armature[:N_ARM] = self._armature
 
+    def policy(self, nodes: int) -> Policy:
+        """A policy buffer of ``nodes`` nodes for :meth:`solve_policy` (built once)."""
+        s = self.factory.state
+        return Policy(self.settings.factor, nodes, self.nu, s.nx, s.ndx)
+
+    def solve_policy(self, x: np.ndarray, t: float, out: Policy) -> int:
+        """One online solve from state ``x`` for time ``t`` [s], its policy into ``out``.
+
+        For a solver that runs beside the loop (``pacro serve``): the state is where the
+        solution will act (forecast by the caller), the policy its first nodes' torques, gains
+        and nominal states. Warm-started from the previous solve; returns the iterations.
+        """
+        sim_step = min(int(round(t / self.settings.sim_dt)), self._last_solve_step)
+        done = self._solve(np.asarray(x, dtype=float), sim_step, self._iterations, True)
+        out.load(self.solver, x, self.settings.factor)
+        return done
+
     def reset(self, x0: np.ndarray) -> None:
         """Forget the past and solve the first problem at ``x0`` (warm-up, not timed online)."""
         self.stats = SolveStats()
@@ -296,7 +313,7 @@ class MpcController:
         return self._u
 
 
-class _Policy:
+class Policy:
     """A solution's first nodes as a policy over its first ``nodes x f`` steps (built once).
 
     Step ``i`` applies node ``n = i // f``'s torque, with its feedback gains about the nominal

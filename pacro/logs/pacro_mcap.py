@@ -5,7 +5,8 @@ encoders' positions and the torques acting, stamped when read) and the motion ca
 frames (``/pacro/markers``: the markers as measured, stamped when taken). The log's samples
 are the joint readings; velocities are their finite differences; the pole's direction at a
 reading is the line through the latest frame's markers taken by then (lowest marker to
-highest, the pivot's side first).
+highest, the pivot's side first). A reading sent twice (the first reading is repeated until
+the controller answers) counts once.
 """
 
 from __future__ import annotations
@@ -40,8 +41,11 @@ def read(path: str | os.PathLike) -> RobotLog:
     """
     path = str(path)
     messages = read_mcap(path)
-    readings = [m for topic, _, m in messages if topic == "joint_states"
-                and isinstance(m, JointReading)]  # fmt: skip
+    readings, seen = [], set()
+    for topic, _, m in messages:  # a reading sent again (the first before a subscriber) once
+        if topic == "joint_states" and isinstance(m, JointReading) and m.stamp not in seen:
+            seen.add(m.stamp)
+            readings.append(m)
     frames = sorted((m for topic, _, m in messages if topic == "markers"
                      and isinstance(m, MarkerFrame)), key=lambda f: f.stamp)  # fmt: skip
     if len(readings) < 2:

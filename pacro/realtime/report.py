@@ -73,6 +73,7 @@ def serve_figures(record: ServeRecord) -> dict:
     return {"reason": record.reason, "readings": int(record.t.size),
             "skipped": record.skipped,
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
+            "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
             "dropped": record.dropped}  # fmt: skip
 
 
@@ -86,6 +87,9 @@ def serve_summary(record: ServeRecord) -> str:
         f"tick (estimate + policy) [ms] p50 {tick['p50']:.3f}, p99 {tick['p99']:.3f}, "
         f"max {tick['max']:.3f}",
         f"estimator [ms]               p50 {est['p50']:.3f}, p99 {est['p99']:.3f}",
+        *([f"solves (own process) [ms]    {f['solves']}: p50 {f['solve_ms']['p50']:.3f}, "
+           f"p99 {f['solve_ms']['p99']:.3f}, max {f['solve_ms']['max']:.3f}"]
+          if f["solves"] else []),
         *(f"{topic} admitted {c['admitted']}, dropped "
           + (", ".join(f"{k} {v}" for k, v in c.items() if v and k != "admitted") or "none")
           for topic, c in f["dropped"].items()),
@@ -119,6 +123,7 @@ def write_serve_record(record: ServeRecord, out_dir: str | Path) -> list[Path]:
     paths = [out / "controller.json", out / "controller.npz"]
     write_atomic(paths[0], json.dumps(serve_figures(record), indent=2, default=float))
     write_atomic(paths[1], _npz(t=record.t, estimate=record.estimate, tau=record.tau,
-                                tick=record.tick, estimator=record.estimator))  # fmt: skip
+                                tick=record.tick, estimator=record.estimator,
+                                solves=record.solves))  # fmt: skip
     return paths
 

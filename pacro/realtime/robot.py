@@ -14,6 +14,7 @@ speaking the same messages (:mod:`pacro.wire`).
 
 from __future__ import annotations
 
+import gc
 import threading
 import time
 from collections import deque
@@ -168,7 +169,21 @@ class RobotStandIn:
         return d.qfrc_bias[:N_ARM] - self.s.hold_damping * d.qvel[:N_ARM]
 
     def run(self) -> RobotRecord:
-        """Wait for the controller, then run the task's duration on the wall clock."""
+        """Wait for the controller, then run the task's duration on the wall clock.
+
+        Python's garbage collector is off while it runs (its full collections can stall the
+        loop for milliseconds); the loop allocates little, and it is back on afterwards.
+        """
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            return self._run()
+        finally:
+            gc.enable()
+            gc.unfreeze()
+
+    def _run(self) -> RobotRecord:
         m, d = self.model, self.data
         n = self.steps
         t = np.zeros(n)
@@ -193,10 +208,19 @@ class RobotStandIn:
                                     work[:0], events, False,
                                     "stopped before a controller was ready"
                                     if self.stop.is_set() else "no controller came")
-        self.clock.start()
-        started = time.monotonic()
         self._sent.clear()
         self._send(0, x)
+        first = self._sent[0.0]
+        while self._command is None:  # the pendulum is let go once the controller answers
+            if self.stop.wait(0.002) or time.monotonic() - waited > self.s.start_timeout_s:
+                return self._record(t[:0], q[:0], v[:0], tau[:0], tip[:0], pivot[:0], mode[:0],
+                                    work[:0], events, False, "stopped before the first command"
+                                    if self.stop.is_set() else "no command came")
+            if time.monotonic() - first > 0.02:  # in case the first went before a subscriber
+                self._publish_reading(0, self.encoders.measure(x, 0)[:N_ARM])
+                first = time.monotonic()
+        self.clock.start()
+        started = time.monotonic()
         held = "running"
         fell, reason, k = False, "", 0
         mocap_k = 0
@@ -257,12 +281,7 @@ class RobotStandIn:
     def _send(self, k: int, x: np.ndarray, mocap_k: int = 0) -> int:
         """The encoders' reading of step ``k`` and the frames delivered by then."""
         stamp = k * self.dt
-        reading = self.encoders.measure(x, k)[:N_ARM]
-        self._sent[stamp] = time.monotonic()
-        if len(self._sent) > 512:  # readings a command can still answer
-            self._sent.pop(next(iter(self._sent)))
-        self.link.publish("joint_states", encode("joint_states", JointReading(
-            stamp, np.array(reading), np.array(self.actuator.commanded))))  # fmt: skip
+        self._publish_reading(k, self.encoders.measure(x, k)[:N_ARM])
         if self.mocap is None:
             return mocap_k
         self.mocap.observe(stamp, self.data.site_xpos[self._sites], x[:N_ARM])
@@ -278,6 +297,14 @@ class RobotStandIn:
         while mocap_k < len(log) and log[mocap_k][0] < stamp - 0.1:
             mocap_k += 1
         return mocap_k
+
+    def _publish_reading(self, k: int, reading: np.ndarray) -> None:
+        stamp = k * self.dt
+        self._sent[stamp] = time.monotonic()
+        if len(self._sent) > 512:  # readings a command can still answer
+            self._sent.pop(next(iter(self._sent)))
+        self.link.publish("joint_states", encode("joint_states", JointReading(
+            stamp, np.array(reading), np.array(self.actuator.commanded))))  # fmt: skip
 
     def _record(self, t, q, v, tau, tip, pivot, mode, work, events, fell, reason) -> RobotRecord:
         return RobotRecord(t, q, v, tau, tip, pivot, mode, np.array(self._latency), work,

@@ -14,11 +14,12 @@ controller, which says so (``status``) and commands nothing more.
 
 from __future__ import annotations
 
+import gc
 import queue
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -28,6 +29,7 @@ from ..rig.sensing import EstimatedSensing
 from ..wire import Gate, Link, Status, TorqueCommand, encode
 from .clock import check_seconds
 from .robot import bounds_of
+from .solver import SolverError, steps_for
 
 
 @dataclass(frozen=True)
@@ -61,6 +63,7 @@ class ServeRecord:
         reason: Why it stopped.
         dropped: Per topic, the gate's counts.
         skipped: Readings passed over because a newer one was already waiting.
+        solves: Wall time of each solve of the solver process [s] (empty for the LQR).
     """
 
     t: np.ndarray
@@ -71,6 +74,7 @@ class ServeRecord:
     reason: str
     dropped: dict[str, dict[str, int]]
     skipped: int = 0
+    solves: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class ControllerServer:
@@ -82,11 +86,15 @@ class ControllerServer:
         link: This side's link (connecting to the robot).
         settings: Watchdog and staleness.
         stop: Set it to end early (SIGINT, SIGTERM).
+        solver: For MPC and PMPC, the :class:`~pacro.realtime.solver.SolverProcess` that
+            solves beside the loop; the loop applies the latest solution's policy (torques
+            plus gains on the estimate) and asks for the next one from the state forecast for
+            when it will act. ``None``: the controller's own ``step`` (the LQR).
     """
 
     def __init__(self, prepared, link: Link, settings: ServeSettings | None = None,
-                 stop: threading.Event | None = None) -> None:  # fmt: skip
-        self.p, self.link = prepared, link
+                 stop: threading.Event | None = None, solver=None) -> None:  # fmt: skip
+        self.p, self.link, self.solver = prepared, link, solver
         self.s = settings or ServeSettings()
         self.stop = stop or threading.Event()
         cfg = prepared.config
@@ -110,6 +118,15 @@ class ControllerServer:
         armature = self.filter.armature
         adapt = getattr(prepared.controller, "adapt_inertia", None)
         self._adapt = adapt if armature.size else None
+        self.solve_times: list[float] = []
+        if solver is not None:
+            from .solver import Forecast
+
+            mpc = prepared.config.mpc
+            self.factor, self.feedback = mpc.factor, mpc.feedback
+            self.top = (mpc.horizon - 1) * mpc.factor
+            self.active = prepared.controller.policy(mpc.horizon)
+            self.forecast = Forecast(prepared.pin_model, self.dt, self.limits, self.feedback)
         link.subscribe("joint_states", self._on_reading)
         link.subscribe("markers", self._on_markers)
         link.on_status(self._on_status)
@@ -136,7 +153,20 @@ class ControllerServer:
         self.link.send_status(Status(self._clock(), "controller", state, level, reason))
 
     def run(self) -> ServeRecord:
-        """Say ready, then answer every reading until the robot ends or the watchdog fires."""
+        """Say ready, then answer every reading until the robot ends or the watchdog fires.
+
+        Python's garbage collector is off while it runs, as on the robot's side.
+        """
+        gc.collect()
+        gc.freeze()
+        gc.disable()
+        try:
+            return self._run()
+        finally:
+            gc.enable()
+            gc.unfreeze()
+
+    def _run(self) -> ServeRecord:
         n = self.steps + 1
         t, est = np.zeros(n), np.zeros((n, 2 * self.p.pin_model.nq))
         tau, tick, est_time = np.zeros((n, N_ARM)), np.zeros(n), np.zeros(n)
@@ -147,6 +177,7 @@ class ControllerServer:
             f.predict(self.dt) if f.uneven else f.predict()
             f.update_joints(self.x0[:N_ARM])
             controller.step(f.state, 0.0)
+        self.solve_times = []
         for gate in self.gates.values():  # a new run: the robot's clock starts again
             gate.reset()
         while not self._readings.empty():
@@ -169,8 +200,14 @@ class ControllerServer:
         # its reading, the pendulum upright and everything at rest until the filter knows more.
         x_init = self.x0.copy()
         x_init[:N_ARM] = first.q
-        controller.reset(x_init.copy())
         f.reset(x_init, first.stamp, np.zeros(N_ARM))
+        if self.solver is None:
+            controller.reset(x_init.copy())
+        else:  # the first solution, from where the arm is, before the first torque
+            self.solver.reset(x_init)
+            self.solver.request(x_init, first.stamp, None)
+            self._take(self.solver.poll(timeout=self.s.start_timeout_s))
+            next_solve = round(first.stamp / self.dt) + self.factor
         self._status("running")
         reading, i, reason = first, 0, ""
         stamp = first.stamp
@@ -202,9 +239,22 @@ class ControllerServer:
                     f.update_capture(frame)
             x = f.state
             e1 = time.perf_counter()
-            if self._adapt is not None:
-                self._adapt(f.armature)
-            u = controller.step(x, stamp)
+            if self.solver is None:
+                if self._adapt is not None:
+                    self._adapt(f.armature)
+                u = controller.step(x, stamp)
+            else:
+                k = round(stamp / self.dt)
+                answer = self.solver.poll()
+                if answer is not None:
+                    self._take(answer)
+                u = self.active.torque(x, k - self.start, self.feedback)
+                if not self.solver.busy and k >= next_solve:
+                    late = steps_for(self.expected, self.dt, self.top)
+                    x_act = self.forecast(x, self.active, k - self.start, late)
+                    self.solver.request(x_act, (k + late) * self.dt,
+                                        f.armature if self._adapt is not None else None)
+                    next_solve = k + self.factor
             if self.compensate:
                 np.subtract(u, f.unmodelled_torque, out=sent)
             else:
@@ -236,9 +286,20 @@ class ControllerServer:
         self._status("stopped", 0 if "robot ended" in reason else 1, reason)
         return self._record(t, est, tau, tick, est_time, min(i, n), reason)
 
+    def _take(self, answer) -> None:
+        """A solution from the solver process becomes the acting policy."""
+        if answer is None:
+            raise SolverError("the solver process did not answer")
+        t, u, K, nominal, _, seconds = answer
+        self.active.u[:], self.active.K[:], self.active.nominal[:] = u, K, nominal
+        self.start = round(t / self.dt)  # the step its plan starts from
+        self.expected = seconds  # the next forecast's expectation
+        self.solve_times.append(seconds)
+
     def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
         return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
-                           {k: g.counts() for k, g in self.gates.items()}, self.skipped)
+                           {k: g.counts() for k, g in self.gates.items()}, self.skipped,
+                           np.array(self.solve_times))
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:
