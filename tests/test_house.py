@@ -150,7 +150,7 @@ def test_a_new_log_format_is_one_registry_line(monkeypatch, tmp_path):
     from pacro.logs import FORMATS, LogFormat, pacro_log, read_log
 
     monkeypatch.setitem(FORMATS, "toy", LogFormat(pacro_log.read))
-    assert "lab-wam|pacro|toy" in _help(["log", "import"])
+    assert "lab-wam|pacro|pacro-mcap|toy" in _help(["log", "import"])
     n = 50
     t = np.arange(n) * 0.008
     np.savez(tmp_path / "l.npz", t=t, q=np.zeros((n, 4)), v=np.zeros((n, 4)),
