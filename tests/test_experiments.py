@@ -523,3 +523,27 @@ def test_runs_of_another_estimator_are_not_paired_with_each_other(tmp_path):
     c = compare(tmp_path / "new", tmp_path / "old")
     # the lab's observer's run has no partner: 3 pairs, and 1 + 1 runs unpaired
     assert c.summary.iloc[0].runs == 3 and c.unmatched == 2
+
+
+def test_sigterm_of_a_benchmark_leaves_no_process_behind(tmp_path):
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    import psutil
+
+    proc = subprocess.Popen([sys.executable, "-m", "pacro.cli", "benchmark", "speed",
+                             "--horizons", "5", "--factors", "1", "--no-extra", "--out",
+                             str(tmp_path)], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)  # fmt: skip
+    me = psutil.Process(proc.pid)
+    deadline, family = time.monotonic() + 120, []
+    while time.monotonic() < deadline and len(family) < 2:  # the forkserver and a run
+        family = me.children(recursive=True)
+        time.sleep(0.2)
+    assert len(family) >= 2, "no run started"
+    proc.send_signal(signal.SIGTERM)
+    assert proc.wait(timeout=60) != 0
+    gone, alive = psutil.wait_procs(family, timeout=30)
+    assert not alive, [p.cmdline()[:3] for p in alive]

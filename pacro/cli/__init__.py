@@ -9,6 +9,7 @@ view), :mod:`.logs` (log import, validate-log, identify) and :mod:`.benchmark`
 from __future__ import annotations
 
 import logging
+import signal
 import sys
 
 import click
@@ -27,11 +28,19 @@ from .viz import render, view
 __all__ = ["main"]
 
 
+def _exit_on_sigterm(signum: int, frame: object) -> None:
+    raise SystemExit(128 + signum)
+
+
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.option("--verbose", "-v", is_flag=True, help="Log progress and show tracebacks.")
 @click.version_option(package_name="pacro")
 def main(verbose: bool) -> None:
     """Pendulum acrobatics: a Barrett WAM balancing a spherical pendulum."""
+    if signal.getsignal(signal.SIGTERM) is signal.SIG_DFL:
+        # SIGTERM unwinds like Ctrl-C: the commands' cleanup runs (a sweep kills its runs in
+        # flight, multiprocessing stops its forkserver) instead of leaving them orphaned.
+        signal.signal(signal.SIGTERM, _exit_on_sigterm)
     logging.basicConfig(
         level=logging.INFO if verbose else logging.WARNING, format="%(levelname)s %(message)s"
     )
