@@ -545,5 +545,5 @@ def test_sigterm_of_a_benchmark_leaves_no_process_behind(tmp_path):
     assert len(family) >= 2, "no run started"
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=60) != 0
-    gone, alive = psutil.wait_procs(family, timeout=30)
-    assert not alive, [p.cmdline()[:3] for p in alive]
+    gone, alive = psutil.wait_procs(family, timeout=3)  # a run left to itself lasts seconds
+    assert not alive, [' '.join(p.cmdline())[:160] for p in alive]

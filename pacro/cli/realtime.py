@@ -38,6 +38,9 @@ def _run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="Address the robot listens on (loopback unless asked)."),
         click.option("--port", type=int, default=7447, show_default=True,
                      help="The robot's TCP port."),
+        click.option("--rt-priority", type=click.IntRange(0, 99), default=10,
+                     show_default=True, help="SCHED_FIFO priority of the loop's thread where "
+                     "the OS allows it (0: the normal scheduler)."),
     ]
     for option in reversed(options):
         func = option(func)
@@ -109,7 +112,8 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
 
     link_settings = LinkSettings(host=o["host"], port=o["port"], listen=True)
     settings = RobotSettings(watchdog_s=watchdog, resume=not no_resume,
-                             start_timeout_s=start_timeout)  # fmt: skip
+                             start_timeout_s=start_timeout,
+                             priority=o["rt_priority"] or None)  # fmt: skip
     if out_dir is not None:
         check_writable_dir(out_dir)
     task, prepared = _prepared(o)
@@ -156,7 +160,8 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_
     from ..wire import Link, LinkSettings
 
     link_settings = LinkSettings(host=o["host"], port=o["port"], listen=False, peer=peer)
-    settings = ServeSettings(watchdog_s=watchdog, start_timeout_s=start_timeout)
+    settings = ServeSettings(watchdog_s=watchdog, start_timeout_s=start_timeout,
+                             priority=o["rt_priority"] or None)
     if out_dir is not None:
         check_writable_dir(out_dir)
     task, prepared = _prepared(o)

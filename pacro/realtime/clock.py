@@ -8,6 +8,7 @@ plant steps its physics through them (time does not wait) while the loop runs on
 
 from __future__ import annotations
 
+import os
 import time
 
 from .._numbers import is_finite
@@ -82,3 +83,18 @@ def check_seconds(settings: object, *names: str) -> None:
         value = getattr(settings, name)
         if not (is_finite(value) and value > 0):
             raise ParameterError(name, value, "a positive number of seconds")
+
+
+def realtime_priority(priority: int | None) -> str:
+    """Run the calling thread under ``SCHED_FIFO`` at ``priority`` where the OS allows.
+
+    The loop's thread only: the middleware's threads and a solver process keep the normal
+    scheduler. Returns what the thread runs under, for the record.
+    """
+    if priority is None:
+        return "normal (not asked)"
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (AttributeError, OSError) as e:  # no permission, or not Linux
+        return f"normal (SCHED_FIFO refused: {e})"
+    return f"SCHED_FIFO {priority}"

@@ -46,6 +46,7 @@ def robot_figures(record: RobotRecord, prepared) -> dict:
             if n else float("nan"),
             "latency_ms": _percentiles(record.latency), "work_ms": _percentiles(record.work),
             "events": [[t, what] for t, what in record.events],
+            "scheduling": record.scheduling,
             "dropped": record.dropped}  # fmt: skip
 
 
@@ -71,7 +72,7 @@ def robot_summary(record: RobotRecord, prepared) -> str:
 def serve_figures(record: ServeRecord) -> dict:
     """The controller side's figures: tick and estimator times, drops, why it stopped."""
     return {"reason": record.reason, "readings": int(record.t.size),
-            "skipped": record.skipped,
+            "skipped": record.skipped, "scheduling": record.scheduling,
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
             "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
             "dropped": record.dropped}  # fmt: skip

@@ -28,8 +28,8 @@ from ..exceptions import ParameterError
 from ..models import N_ARM
 from ..rig import Actuator, MotionCapture, Sensor
 from ..runs.record import pendulum_angle_deg
-from ..wire import Bounds, Gate, JointReading, Link, MarkerFrame, Status, encode
-from .clock import Ticker, check_seconds
+from ..wire import Bounds, Gate, JointReading, Link, MarkerFrame, Status, encode, warm_up
+from .clock import Ticker, check_seconds, realtime_priority
 
 MODES: tuple[str, ...] = ("running", "safe-hold")
 """What the robot does at a tick (the record's ``mode`` column is the index)."""
@@ -45,6 +45,8 @@ class RobotSettings:
         start_timeout_s: Wait this long for a controller to say it is ready [s].
         resume: A command after a safe hold takes over again (else the run ends).
         max_age_s: A command later than this beyond the fastest is stale [s].
+        priority: ``SCHED_FIFO`` priority of the loop's thread where the OS allows it
+            (``None``: the normal scheduler).
     """
 
     watchdog_s: float = 0.010  # [s]
@@ -52,9 +54,13 @@ class RobotSettings:
     start_timeout_s: float = 60.0  # [s]
     resume: bool = True
     max_age_s: float = 0.05  # [s]
+    priority: int | None = 10
 
     def __post_init__(self) -> None:
         check_seconds(self, "watchdog_s", "start_timeout_s", "max_age_s")
+        if self.priority is not None and not (isinstance(self.priority, int)
+                                              and 1 <= self.priority <= 99):  # fmt: skip
+            raise ParameterError("priority", self.priority, "None or an integer in [1, 99]")
         if not (is_finite(self.hold_damping) and self.hold_damping >= 0):
             raise ParameterError("hold_damping", self.hold_damping, ">= 0 N m s / rad")
 
@@ -76,6 +82,7 @@ class RobotRecord:
         fell: The pendulum fell (or the plant went unstable).
         reason: Why the run ended.
         dropped: The command gate's counts.
+        scheduling: What the loop's thread ran under.
     """
 
     t: np.ndarray
@@ -92,6 +99,7 @@ class RobotRecord:
     fell: bool
     reason: str
     dropped: dict[str, int]
+    scheduling: str = ""
 
 
 def bounds_of(mj_model: mujoco.MjModel, torque_limits) -> Bounds:
@@ -114,6 +122,7 @@ class RobotStandIn:
     def __init__(self, prepared, link: Link, settings: RobotSettings | None = None,
                  stop: threading.Event | None = None) -> None:  # fmt: skip
         self.p, self.link = prepared, link
+        warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or RobotSettings()
         self.stop = stop or threading.Event()
         cfg = prepared.config
@@ -174,6 +183,7 @@ class RobotStandIn:
         Python's garbage collector is off while it runs (its full collections can stall the
         loop for milliseconds); the loop allocates little, and it is back on afterwards.
         """
+        self.scheduling = realtime_priority(self.s.priority)
         gc.collect()
         gc.freeze()
         gc.disable()
@@ -308,4 +318,5 @@ class RobotStandIn:
 
     def _record(self, t, q, v, tau, tip, pivot, mode, work, events, fell, reason) -> RobotRecord:
         return RobotRecord(t, q, v, tau, tip, pivot, mode, np.array(self._latency), work,
-                           self.clock.missed, events, fell, reason, self.gate.counts())
+                           self.clock.missed, events, fell, reason, self.gate.counts(),
+                           getattr(self, "scheduling", ""))

@@ -23,11 +23,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..exceptions import ParameterError
 from ..models import N_ARM
 from ..rig import FrameMaker
 from ..rig.sensing import EstimatedSensing
-from ..wire import Gate, Link, Status, TorqueCommand, encode
-from .clock import check_seconds
+from ..wire import Gate, Link, Status, TorqueCommand, encode, warm_up
+from .clock import check_seconds, realtime_priority
 from .robot import bounds_of
 from .solver import SolverError, steps_for
 
@@ -40,14 +41,20 @@ class ServeSettings:
         watchdog_s: No joint reading for this long stops the controller [s].
         start_timeout_s: Wait this long for the robot's first reading [s].
         max_age_s: A reading or frame later than this beyond the fastest is stale [s].
+        priority: ``SCHED_FIFO`` priority of the loop's thread where the OS allows it
+            (``None``: the normal scheduler).
     """
 
     watchdog_s: float = 0.020  # [s]
     start_timeout_s: float = 60.0  # [s]
     max_age_s: float = 0.05  # [s]
+    priority: int | None = 10
 
     def __post_init__(self) -> None:
         check_seconds(self, "watchdog_s", "start_timeout_s", "max_age_s")
+        if self.priority is not None and not (isinstance(self.priority, int)
+                                              and 1 <= self.priority <= 99):  # fmt: skip
+            raise ParameterError("priority", self.priority, "None or an integer in [1, 99]")
 
 
 @dataclass
@@ -64,6 +71,7 @@ class ServeRecord:
         dropped: Per topic, the gate's counts.
         skipped: Readings passed over because a newer one was already waiting.
         solves: Wall time of each solve of the solver process [s] (empty for the LQR).
+        scheduling: What the loop's thread ran under.
     """
 
     t: np.ndarray
@@ -75,6 +83,7 @@ class ServeRecord:
     dropped: dict[str, dict[str, int]]
     skipped: int = 0
     solves: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    scheduling: str = ""
 
 
 class ControllerServer:
@@ -95,6 +104,7 @@ class ControllerServer:
     def __init__(self, prepared, link: Link, settings: ServeSettings | None = None,
                  stop: threading.Event | None = None, solver=None) -> None:  # fmt: skip
         self.p, self.link, self.solver = prepared, link, solver
+        warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or ServeSettings()
         self.stop = stop or threading.Event()
         cfg = prepared.config
@@ -157,6 +167,7 @@ class ControllerServer:
 
         Python's garbage collector is off while it runs, as on the robot's side.
         """
+        self.scheduling = realtime_priority(self.s.priority)
         gc.collect()
         gc.freeze()
         gc.disable()
@@ -299,7 +310,7 @@ class ControllerServer:
     def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
         return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
                            {k: g.counts() for k, g in self.gates.items()}, self.skipped,
-                           np.array(self.solve_times))
+                           np.array(self.solve_times), getattr(self, "scheduling", ""))
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:

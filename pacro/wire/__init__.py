@@ -17,6 +17,7 @@ from .messages import (
                        encode,
                        message_definition,
                        type_hash,
+                       warm_up,
 )
 from .transport import DEFAULT_PORT, Link, LinkError, LinkSettings
 
@@ -38,4 +39,5 @@ __all__ = [
     "encode",
     "message_definition",
     "type_hash",
+    "warm_up",
 ]

@@ -216,3 +216,20 @@ def decode(topic: str, data: bytes) -> Message:
     if q.shape != (len(JOINTS),):
         raise ParameterError(f"{topic}.position", q.shape, f"{len(JOINTS)} values")
     return JointReading(stamp, q, effort)
+
+
+def warm_up() -> None:
+    """Encode and decode one message of every topic.
+
+    ``rosbags`` builds a type's serialiser on its first use, which takes 10-20 ms; a side does
+    this before its loop starts, or its first frame stalls the loop (seen: the controller's
+    first frame of markers kept its readings back past its 20 ms watchdog).
+    """
+    samples = {
+        "joint_states": JointReading(0.0, np.zeros(len(JOINTS)), np.zeros(len(JOINTS))),
+        "markers": MarkerFrame(0.0, np.zeros((2, 3)), (0, 1)),
+        "joint_commands": TorqueCommand(0.0, np.zeros(len(JOINTS))),
+        "status": Status(0.0, "robot", "waiting"),
+    }
+    for topic, message in samples.items():
+        decode(topic, encode(topic, message))
