@@ -539,10 +539,11 @@ def test_sigterm_of_a_benchmark_leaves_no_process_behind(tmp_path):
                             stderr=subprocess.DEVNULL)  # fmt: skip
     me = psutil.Process(proc.pid)
     deadline, family = time.monotonic() + 120, []
-    while time.monotonic() < deadline and len(family) < 2:  # the forkserver and a run
+    # the resource tracker, the forkserver (done preloading pacro) and a run it forked
+    while time.monotonic() < deadline and len(family) < 3:
         family = me.children(recursive=True)
         time.sleep(0.2)
-    assert len(family) >= 2, "no run started"
+    assert len(family) >= 3, "no run started"
     proc.send_signal(signal.SIGTERM)
     assert proc.wait(timeout=60) != 0
     gone, alive = psutil.wait_procs(family, timeout=3)  # a run left to itself lasts seconds
