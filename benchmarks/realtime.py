@@ -8,7 +8,7 @@ Per controller, task (hold, headline, circle looped) and seed: ``pacro robot`` a
 core 0, the controller to core 1 where the machine has two), then the same run in process
 (``pacro.control.run`` of the robot's resolved settings) for the tip error the simulation
 predicts. Writes ``README.md`` (figures and the goals table) and ``realtime.json`` beside the
-run folders.
+run folders (``runs/``: about 12 MB per run with every message's MCAP, not committed).
 """
 
 from __future__ import annotations
@@ -85,7 +85,10 @@ def page(rows: list[dict], command: str, probe: float, commit: str) -> str:
              f"Made by `{command}` at {commit}; host probe {probe:.3f} ms (calm ~0.10 ms). "
              "Under `--rig lab`. The robot stand-in pinned to core 0, the controller to core 1 "
              "(`taskset`), MPC's and PMPC's solver process beside it on core 1 at `nice` 10; "
-             "no real-time priority. The circle is looped at the rig sweep's speed (4 turns "
+             "the loops' threads ran under: " + ", ".join(
+                 f"{side} {value}" for side, value in sorted({
+                     (side, r["scheduling"][side]) for r in rows for side in r["scheduling"]}))
+             + ". The circle is looped at the rig sweep's speed (4 turns "
              "per 6 s). In process: the same resolved settings by `pacro.control.run` (its "
              "computation delay drawn from the measured solve times).", "",
              "| controller | task | seed | outcome | tip error, wall clock [m] | in process [m] "
@@ -159,6 +162,13 @@ def main() -> None:
         f" --{name} {value}" for name, value, default in (
             ("duration", f"{a.duration:g}", "60"), ("seeds", str(a.seeds), "3"),
             ("controllers", a.controllers, "lqr,mpc,pmpc")) if value != default)
+    for row in rows:  # what each side's loop ran under, from its own record
+        folder = a.out / "runs" / f"{row['controller']}-{row['task']}-{row['seed']}"
+        row["scheduling"] = {
+            side: json.loads((folder / side / f"{side}.json").read_text()).get(
+                "wall_clock", {}).get("scheduling") if side == "robot" else json.loads(
+                (folder / side / f"{side}.json").read_text()).get("scheduling")
+            for side in ("robot", "controller")}  # fmt: skip
     write_atomic(a.out / "realtime.json", json.dumps(rows, indent=2))
     write_atomic(a.out / "README.md", page(rows, command, probe, commit))
     print(f"wrote {a.out / 'README.md'}")
