@@ -19,6 +19,7 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass, replace
+from typing import TYPE_CHECKING
 
 import mujoco
 import numpy as np
@@ -30,6 +31,9 @@ from ..rig import Actuator, MotionCapture, Sensor
 from ..runs.record import pendulum_angle_deg
 from ..wire import Bounds, Gate, JointReading, Link, MarkerFrame, Status, encode, warm_up
 from .clock import Ticker, check_seconds, realtime_priority
+
+if TYPE_CHECKING:
+    from ..control.run import PreparedRun
 
 MODES: tuple[str, ...] = ("running", "safe-hold")
 """What the robot does at a tick (the record's ``mode`` column is the index)."""
@@ -119,7 +123,7 @@ class RobotStandIn:
         stop: Set it to end the run early (SIGINT, SIGTERM).
     """
 
-    def __init__(self, prepared, link: Link, settings: RobotSettings | None = None,
+    def __init__(self, prepared: PreparedRun, link: Link, settings: RobotSettings | None = None,
                  stop: threading.Event | None = None) -> None:  # fmt: skip
         self.p, self.link = prepared, link
         warm_up()  # the codecs are built now, not on the loop's first messages

@@ -20,6 +20,7 @@ import threading
 import time
 from collections import deque
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -31,6 +32,10 @@ from ..wire import Gate, Link, Status, TorqueCommand, encode, warm_up
 from .clock import check_seconds, realtime_priority
 from .robot import bounds_of
 from .solver import SolverError, steps_for
+
+if TYPE_CHECKING:
+    from ..control.run import PreparedRun
+    from .solver import SolverProcess
 
 
 @dataclass(frozen=True)
@@ -101,8 +106,9 @@ class ControllerServer:
             when it will act. ``None``: the controller's own ``step`` (the LQR).
     """
 
-    def __init__(self, prepared, link: Link, settings: ServeSettings | None = None,
-                 stop: threading.Event | None = None, solver=None) -> None:  # fmt: skip
+    def __init__(self, prepared: PreparedRun, link: Link, settings: ServeSettings | None = None,
+                 stop: threading.Event | None = None,
+                 solver: SolverProcess | None = None) -> None:  # fmt: skip
         self.p, self.link, self.solver = prepared, link, solver
         warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or ServeSettings()

@@ -17,9 +17,13 @@ import json
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..exceptions import InputError, ParameterError
 from .messages import TOPICS, Status, decode, encode, type_hash
+
+if TYPE_CHECKING:
+    from .mcap import McapRecorder
 
 DEFAULT_PORT = 7447
 """Zenoh's own default port; the robot side listens on it unless told otherwise."""
@@ -127,7 +131,8 @@ class Link:
     """
 
     def __init__(self, settings: LinkSettings, clock: Callable[[], float],
-                 publishes: tuple[str, ...] = (), recorder=None) -> None:  # fmt: skip
+                 publishes: tuple[str, ...] = (),
+                 recorder: McapRecorder | None = None) -> None:  # fmt: skip
         import zenoh
 
         self.settings, self.clock, self.recorder = settings, clock, recorder
