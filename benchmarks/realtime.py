@@ -164,11 +164,10 @@ def main() -> None:
             ("controllers", a.controllers, "lqr,mpc,pmpc")) if value != default)
     for row in rows:  # what each side's loop ran under, from its own record
         folder = a.out / "runs" / f"{row['controller']}-{row['task']}-{row['seed']}"
-        row["scheduling"] = {
-            side: json.loads((folder / side / f"{side}.json").read_text()).get(
-                "wall_clock", {}).get("scheduling") if side == "robot" else json.loads(
-                (folder / side / f"{side}.json").read_text()).get("scheduling")
-            for side in ("robot", "controller")}  # fmt: skip
+        robot = json.loads((folder / "robot" / "robot.json").read_text())["wall_clock"]
+        served = json.loads((folder / "controller" / "controller.json").read_text())
+        row["scheduling"] = {"robot": robot.get("scheduling"),
+                             "controller": served.get("scheduling")}
     write_atomic(a.out / "realtime.json", json.dumps(rows, indent=2))
     write_atomic(a.out / "README.md", page(rows, command, probe, commit))
     print(f"wrote {a.out / 'README.md'}")

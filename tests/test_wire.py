@@ -137,3 +137,17 @@ def test_an_mcap_keeps_every_message_with_its_ros2_schema(tmp_path):
     (tmp_path / "bad.mcap").write_bytes(b"not an mcap")
     with pytest.raises(LogFileError):
         read_mcap(tmp_path / "bad.mcap")
+
+
+def test_a_loop_thread_gets_its_scheduler_and_collector_back():
+    import gc
+
+    from pacro.realtime.clock import loop_thread
+
+    before = os.sched_getscheduler(0)
+    with loop_thread(10) as scheduling:
+        assert not gc.isenabled()
+        assert scheduling.startswith(("SCHED_FIFO 10", "normal (SCHED_FIFO refused"))
+    assert gc.isenabled() and os.sched_getscheduler(0) == before
+    with loop_thread(None) as scheduling:
+        assert scheduling == "normal (not asked)"

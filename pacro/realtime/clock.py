@@ -8,8 +8,11 @@ plant steps its physics through them (time does not wait) while the loop runs on
 
 from __future__ import annotations
 
+import gc
 import os
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 
 from .._numbers import is_finite
 from ..exceptions import ParameterError
@@ -98,3 +101,26 @@ def realtime_priority(priority: int | None) -> str:
     except (AttributeError, OSError) as e:  # no permission, or not Linux
         return f"normal (SCHED_FIFO refused: {e})"
     return f"SCHED_FIFO {priority}"
+
+
+@contextmanager
+def loop_thread(priority: int | None) -> Iterator[str]:
+    """The calling thread as a wall-clock loop's, for the ``with`` block; yields its scheduling.
+
+    ``SCHED_FIFO`` at ``priority`` where the OS allows it (:func:`realtime_priority`), and
+    Python's garbage collector off (a full collection can stall the loop for milliseconds;
+    the loops allocate little). Both are put back afterwards.
+    """
+    previous = (os.sched_getscheduler(0), os.sched_getparam(0)) \
+        if hasattr(os, "sched_getscheduler") else None  # fmt: skip
+    scheduling = realtime_priority(priority)
+    gc.collect()
+    gc.freeze()
+    gc.disable()
+    try:
+        yield scheduling
+    finally:
+        gc.enable()
+        gc.unfreeze()
+        if previous is not None and scheduling.startswith("SCHED_FIFO"):
+            os.sched_setscheduler(0, *previous)

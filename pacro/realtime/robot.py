@@ -14,7 +14,6 @@ speaking the same messages (:mod:`pacro.wire`).
 
 from __future__ import annotations
 
-import gc
 import threading
 import time
 from collections import deque
@@ -30,7 +29,7 @@ from ..models import N_ARM
 from ..rig import Actuator, MotionCapture, Sensor
 from ..runs.record import pendulum_angle_deg
 from ..wire import Bounds, Gate, JointReading, Link, MarkerFrame, Status, encode, warm_up
-from .clock import Ticker, check_seconds, realtime_priority
+from .clock import Ticker, check_seconds, loop_thread
 
 if TYPE_CHECKING:
     from ..control.run import PreparedRun
@@ -128,6 +127,7 @@ class RobotStandIn:
         self.p, self.link = prepared, link
         warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or RobotSettings()
+        self.scheduling = ""  # what the loop's thread ran under (set by run)
         self.stop = stop or threading.Event()
         cfg = prepared.config
         self.model = prepared.mj_model
@@ -184,18 +184,10 @@ class RobotStandIn:
     def run(self) -> RobotRecord:
         """Wait for the controller, then run the task's duration on the wall clock.
 
-        Python's garbage collector is off while it runs (its full collections can stall the
-        loop for milliseconds); the loop allocates little, and it is back on afterwards.
+        The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
-        self.scheduling = realtime_priority(self.s.priority)
-        gc.collect()
-        gc.freeze()
-        gc.disable()
-        try:
+        with loop_thread(self.s.priority) as self.scheduling:
             return self._run()
-        finally:
-            gc.enable()
-            gc.unfreeze()
 
     def _run(self) -> RobotRecord:
         m, d = self.model, self.data
@@ -300,8 +292,9 @@ class RobotStandIn:
             return mocap_k
         self.mocap.observe(stamp, self.data.site_xpos[self._sites], x[:N_ARM])
         log = self.mocap.log
-        taken = {round(tk, 9): pts for tk, pts in log[mocap_k:]}
-        for frame in self.mocap.deliver(stamp):
+        frames = self.mocap.deliver(stamp)
+        taken = {round(tk, 9): pts for tk, pts in log[mocap_k:]} if frames else {}
+        for frame in frames:
             points = taken.get(round(frame.taken, 9))
             if points is None or len(points) != self.markers:  # a frame with markers lost
                 continue
@@ -323,4 +316,4 @@ class RobotStandIn:
     def _record(self, t, q, v, tau, tip, pivot, mode, work, events, fell, reason) -> RobotRecord:
         return RobotRecord(t, q, v, tau, tip, pivot, mode, np.array(self._latency), work,
                            self.clock.missed, events, fell, reason, self.gate.counts(),
-                           getattr(self, "scheduling", ""))
+                           self.scheduling)

@@ -14,7 +14,6 @@ controller, which says so (``status``) and commands nothing more.
 
 from __future__ import annotations
 
-import gc
 import queue
 import threading
 import time
@@ -29,7 +28,7 @@ from ..models import N_ARM
 from ..rig import FrameMaker
 from ..rig.sensing import EstimatedSensing
 from ..wire import Gate, Link, Status, TorqueCommand, encode, warm_up
-from .clock import check_seconds, realtime_priority
+from .clock import check_seconds, loop_thread
 from .robot import bounds_of
 from .solver import SolverError, steps_for
 
@@ -112,6 +111,7 @@ class ControllerServer:
         self.p, self.link, self.solver = prepared, link, solver
         warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or ServeSettings()
+        self.scheduling = ""  # what the loop's thread ran under (set by run)
         self.stop = stop or threading.Event()
         cfg = prepared.config
         self.dt = float(cfg.mpc.sim_dt)
@@ -171,17 +171,10 @@ class ControllerServer:
     def run(self) -> ServeRecord:
         """Say ready, then answer every reading until the robot ends or the watchdog fires.
 
-        Python's garbage collector is off while it runs, as on the robot's side.
+        The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
-        self.scheduling = realtime_priority(self.s.priority)
-        gc.collect()
-        gc.freeze()
-        gc.disable()
-        try:
+        with loop_thread(self.s.priority) as self.scheduling:
             return self._run()
-        finally:
-            gc.enable()
-            gc.unfreeze()
 
     def _run(self) -> ServeRecord:
         n = self.steps + 1
@@ -316,7 +309,7 @@ class ControllerServer:
     def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
         return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
                            {k: g.counts() for k, g in self.gates.items()}, self.skipped,
-                           np.array(self.solve_times), getattr(self, "scheduling", ""))
+                           np.array(self.solve_times), self.scheduling)
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:
