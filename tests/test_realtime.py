@@ -11,12 +11,14 @@ import subprocess
 import sys
 import time
 
+import numpy as np
 import os_sockets
 import psutil
 import pytest
 from click.testing import CliRunner
 
 from pacro.cli import main
+from pacro.runs import load_run
 
 pytest.importorskip("zenoh")
 pytest.importorskip("rosbags")
@@ -67,11 +69,23 @@ def test_the_pendulum_balances_with_the_controller_in_its_own_process(tmp_path):
     code_c, out_c = _finish(serve)
     assert code_r == 0, out_r
     assert code_c == 0, out_c
-    summary = json.loads((tmp_path / "r" / "robot.json").read_text())
+    summary = json.loads((tmp_path / "r" / "summary.json").read_text())
     figures = summary["wall_clock"]
     assert figures["outcome"] == "balanced" and figures["steps"] == 750
     assert figures["run_position_error_m"] < 0.02  # a fall or a dead controller: far more
     assert summary["settings"]["controller"] == "lqr"
+    # the run folder of every run: measured as a simulated run is, with its page
+    assert summary["outcome"] == "balanced"
+    assert summary["run_position_error_m"] == pytest.approx(figures["run_position_error_m"])
+    run = load_run(tmp_path / "r")
+    assert run.arrays["q"].shape == (750, 6) and (tmp_path / "r" / "index.html").is_file()
+    assert "Wall clock" in (tmp_path / "r" / "index.html").read_text()
+    # one machine clock: each reading arrived after the robot sent it, its torques went after
+    with np.load(tmp_path / "r" / "wall_clock.npz") as w, \
+            np.load(tmp_path / "c" / "controller.npz") as c:  # fmt: skip
+        sent = w["sent"][np.round(c["t"] / 0.002).astype(int)]
+        assert np.all(c["received"] > sent) and np.all(c["answered"] >= c["received"])
+        assert np.median(c["received"] - sent) < 0.01
     served = json.loads((tmp_path / "c" / "controller.json").read_text())
     assert served["reason"] == "the robot ended the run" and served["readings"] > 300
     # every message is in the robot's MCAP, in ROS 2's layouts, and pacro reads it back
@@ -100,7 +114,7 @@ def test_mpc_solves_in_a_process_of_its_own_beside_the_loop(tmp_path):
     code_c, out_c = _finish(serve)
     assert code_r == 0, out_r
     assert code_c == 0, out_c
-    figures = json.loads((tmp_path / "r" / "robot.json").read_text())["wall_clock"]
+    figures = json.loads((tmp_path / "r" / "summary.json").read_text())["wall_clock"]
     assert figures["outcome"] == "balanced" and figures["run_position_error_m"] < 0.02
     served = json.loads((tmp_path / "c" / "controller.json").read_text())
     # one solve per control period (8 ms at f 4) at most, and far more than one in 1.5 s
@@ -118,8 +132,8 @@ def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whol
     serve.send_signal(signal.SIGKILL)
     serve.wait(timeout=10)
     code, out = _finish(robot)
-    assert "no command for 200 ms" in (tmp_path / "r" / "robot.json").read_text(), out
-    figures = json.loads((tmp_path / "r" / "robot.json").read_text())["wall_clock"]
+    assert "no command for 200 ms" in (tmp_path / "r" / "summary.json").read_text(), out
+    figures = json.loads((tmp_path / "r" / "summary.json").read_text())["wall_clock"]
     assert figures["safe_hold_share"] > 0
     assert any("safe-hold: no command" in what for _, what in figures["events"])
     assert code in (0, 1)  # the pendulum may fall once nobody balances it: a result
@@ -142,7 +156,7 @@ def test_a_silent_robot_stops_the_controller_and_sigterm_stops_both_cleanly(tmp_
     robot.send_signal(signal.SIGTERM)
     code_r, out_r = _finish(robot)
     assert "stopped (signal)" in out_r or "fell" in out_r or "safe-hold" in out_r, out_r
-    assert (tmp_path / "r" / "robot.json").is_file() and (tmp_path / "r" / "robot.npz").is_file()
+    assert (tmp_path / "r" / "summary.json").is_file() and (tmp_path / "r" / "run.npz").is_file()
 
 
 def test_a_restarted_robot_finds_the_controller_ready_again(tmp_path):
@@ -153,7 +167,7 @@ def test_a_restarted_robot_finds_the_controller_ready_again(tmp_path):
         robot = _start("robot", port, tmp_path / f"r{run}", "--duration", "1")
         code, out = _finish(robot)
         assert code == 0, out
-        figures = json.loads((tmp_path / f"r{run}" / "robot.json").read_text())["wall_clock"]
+        figures = json.loads((tmp_path / f"r{run}" / "summary.json").read_text())["wall_clock"]
         assert figures["outcome"] == "balanced"
     serve.send_signal(signal.SIGTERM)
     code, out = _finish(serve)

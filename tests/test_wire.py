@@ -52,7 +52,7 @@ def test_the_keys_are_rmw_zenoh_s_and_the_settings_are_checked():
     assert key.startswith("0/pacro/joint_states/sensor_msgs::msg::dds_::JointState_/RIHS01_")
     assert LinkSettings(listen=False, peer="127.0.0.1:7600").endpoint == "tcp/127.0.0.1:7600"
     for bad in ({"port": 0}, {"port": 70000}, {"host": "localhostt"}, {"peer": "nohost"},
-                {"peer": "1.2.3.4:x"}, {"domain": 300}):  # fmt: skip
+                {"peer": "1.2.3.4:x"}, {"domain": 300}, {"callbacks": "main"}):  # fmt: skip
         with pytest.raises(ParameterError):
             LinkSettings(**bad)
 
@@ -111,6 +111,69 @@ def test_the_link_carries_messages_on_loopback_only():
     finally:
         controller.close()
         robot.close()
+
+
+@pytest.mark.skipif(not os_sockets.AVAILABLE, reason="needs Linux's /proc")
+@pytest.mark.parametrize("callbacks", ["receive-thread", "python-thread"])
+def test_messages_are_handed_over_on_the_thread_asked_for(callbacks):
+    """On Zenoh's receive thread (which a loop raises), or zenoh-python's own Python thread."""
+    import threading
+
+    from pacro.wire import middleware_threads
+
+    port = 7500 + os.getpid() % 190 + (callbacks == "python-thread")
+    robot = Link(LinkSettings(port=port), time.monotonic, ("joint_states",))
+    controller = Link(LinkSettings(port=port, listen=False, callbacks=callbacks), time.monotonic)
+    try:
+        threads = []
+        controller.subscribe("joint_states", lambda data, t: threads.append(
+            (threading.get_native_id(), threading.current_thread().name)))  # fmt: skip
+        deadline = time.monotonic() + 10
+        while len(threads) < 3 and time.monotonic() < deadline:
+            robot.publish("joint_states", encode("joint_states", JointReading(
+                0.0, np.zeros(4), np.zeros(4))))  # fmt: skip
+            time.sleep(0.01)
+        assert len(threads) >= 3
+        zenoh_threads = middleware_threads()
+        assert set(zenoh_threads.values()) >= {"rx-0", "tx-0"}, zenoh_threads
+        on_zenoh = [tid in zenoh_threads and zenoh_threads[tid].startswith("rx-")
+                    for tid, _ in threads]  # fmt: skip
+        assert all(on_zenoh) if callbacks == "receive-thread" else not any(on_zenoh)
+        assert all(tid != threading.get_native_id() for tid, _ in threads)
+    finally:
+        controller.close()
+        robot.close()
+
+
+def test_helper_threads_are_raised_below_the_loop_and_put_back():
+    import threading
+
+    from pacro.realtime.clock import HelperThreads
+
+    ready, done = threading.Event(), threading.Event()
+    worker = threading.Thread(target=lambda: (ready.set(), done.wait(10)))
+    worker.start()
+    ready.wait(5)
+    tid = worker.native_id
+    try:
+        before = os.sched_getscheduler(tid)
+        helpers = HelperThreads(10, lambda: {tid: "rx-0"})
+        described = helpers.take()
+        if described.startswith("middleware threads normal (SCHED_FIFO refused"):
+            pytest.skip("this OS refuses SCHED_FIFO")
+        assert described == "middleware threads (rx-0) SCHED_FIFO 9"
+        assert os.sched_getscheduler(tid) == os.SCHED_FIFO
+        assert os.sched_getparam(tid).sched_priority == 9
+        assert helpers.take() == described  # taken once, however often asked
+        helpers.restore()
+        assert os.sched_getscheduler(tid) == before
+        assert HelperThreads(1, lambda: {tid: "rx-0"}).priority == 1  # never below 1
+        assert HelperThreads(None, lambda: {tid: "rx-0"}).take() == \
+            "middleware threads normal (not asked)"  # fmt: skip
+        assert os.sched_getscheduler(tid) == before
+    finally:
+        done.set()
+        worker.join()
 
 
 def test_an_mcap_keeps_every_message_with_its_ros2_schema(tmp_path):

@@ -10,6 +10,7 @@ from typing import Any
 
 import click
 
+from ..wire.transport import CALLBACKS
 from ._errors import EXIT_FAILED, _handle_errors
 
 TASKS = ("hold", "headline", "circle", "spiral")
@@ -40,7 +41,12 @@ def _run_options(func: Callable[..., Any]) -> Callable[..., Any]:
                      help="The robot's TCP port."),
         click.option("--rt-priority", type=click.IntRange(0, 99), default=10,
                      show_default=True, help="SCHED_FIFO priority of the loop's thread where "
-                     "the OS allows it (0: the normal scheduler)."),
+                     "the OS allows it, the middleware's threads one below (0: the normal "
+                     "scheduler)."),
+        click.option("--callbacks", type=click.Choice(CALLBACKS), default=CALLBACKS[0],
+                     show_default=True, help="Where received messages are handed over: "
+                     "Zenoh's receive thread, or a Python thread of zenoh-python's own at the "
+                     "normal scheduler (its default; busy processes then delay every message)."),
     ]
     for option in reversed(options):
         func = option(func)
@@ -92,8 +98,9 @@ def _stop_on_signals() -> threading.Event:
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for a controller [s].")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
-              default=None, help="Write the run's record here (robot.json, robot.npz and "
-              "messages.mcap: every message sent and received).")
+              default=None, help="Write the run folder here, as pacro run-* does (summary.json "
+              "with the wall clock's figures, run.npz, plots, index.html), with wall_clock.npz "
+              "and messages.mcap (every message sent and received).")
 @_handle_errors
 def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_dir: Path | None,
                   **o: Any) -> None:  # fmt: skip
@@ -110,7 +117,8 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
     from ..wire import Link, LinkSettings
     from ..wire.mcap import McapRecorder
 
-    link_settings = LinkSettings(host=o["host"], port=o["port"], listen=True)
+    link_settings = LinkSettings(host=o["host"], port=o["port"], listen=True,
+                                 callbacks=o["callbacks"])
     settings = RobotSettings(watchdog_s=watchdog, resume=not no_resume,
                              start_timeout_s=start_timeout,
                              priority=o["rt_priority"] or None)  # fmt: skip
@@ -159,7 +167,8 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_
     from ..realtime.report import serve_summary, write_serve_record
     from ..wire import Link, LinkSettings
 
-    link_settings = LinkSettings(host=o["host"], port=o["port"], listen=False, peer=peer)
+    link_settings = LinkSettings(host=o["host"], port=o["port"], listen=False, peer=peer,
+                                 callbacks=o["callbacks"])
     settings = ServeSettings(watchdog_s=watchdog, start_timeout_s=start_timeout,
                              priority=o["rt_priority"] or None)
     if out_dir is not None:

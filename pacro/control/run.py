@@ -42,7 +42,7 @@ from ..runs.metrics import (
 from ..runs.outcome import classify
 from ..runs.record import FALL_ANGLE_DEG, SimulationRecord
 from ..tasks import Task, task_name
-from .controller import Controller
+from .controller import Controller, SolveStats
 from .controllers import ControllerInputs, get_controller, uses_plan
 from .preplan import Preplan, PreplanSettings, preplan
 from .problem import CostWeights, ProblemFactory, ProblemSettings
@@ -421,15 +421,32 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
     """
     start = time.perf_counter()
     p = prepare(task, config, **model_overrides)
-    config, controller, target, plan = p.config, p.controller, p.target, p.plan
-    sim_dt = config.mpc.sim_dt
+    config, controller, target = p.config, p.controller, p.target
     steps = target.t.size - 1  # the grid includes t = duration; 3000 steps for 6 s
     record = simulate(p.mj_model, controller, p.q0, target.p, steps, config.fall_angle_deg,
                       config.plant, config.sensing, config.disturbances,
                       p.pin_model, progress)  # fmt: skip
+    return measure_run(task, p, record, controller.stats, time.perf_counter() - start)
+
+
+def measure_run(task: Task, prepared: PreparedRun, record: SimulationRecord,
+                stats: SolveStats | None, wall_time_s: float) -> RunResult:  # fmt: skip
+    """The result of a run's record, measured as every run is (a wall-clock run's too).
+
+    Args:
+        task: The task.
+        prepared: What ran (:func:`prepare`).
+        record: Every step's data.
+        stats: The controller's solve statistics (``None``: none known here, e.g. the robot
+            side of a wall-clock run, whose solves happened in another process).
+        wall_time_s: Wall time of the whole run [s].
+    """
+    p, config, plan = prepared, prepared.config, prepared.plan
+    stats = stats or SolveStats()
+    sim_dt = config.mpc.sim_dt
     pos, ang, window = tracking_errors(record.tip, record.tip_target, record.angle_deg, task.kind)
-    timing = solve_metrics(controller.stats.times, controller.stats.iterations,
-                           record.t.size * sim_dt, config.mpc.factor * sim_dt)  # fmt: skip
+    timing = solve_metrics(stats.times, stats.iterations, record.t.size * sim_dt,
+                           config.mpc.factor * sim_dt)  # fmt: skip
     rate, saturation = torque_metrics(record.tau, np.asarray(p.params.torque_limits))
     whole, whole_angle, _ = tracking_errors(record.tip, record.tip_target, record.angle_deg,
                                             "path")  # fmt: skip
@@ -438,13 +455,13 @@ def run(task: Task, config: RunConfig | RunSettings | None = None,
                       run_angle_error_deg=whole_angle,
                       plan_angle_deg=window_mean(plan.angle_deg, record.t.size, task.kind)
                       if plan else math.nan,
-                      angle_barrier_active=barrier_share(controller.stats.barrier_active,
+                      angle_barrier_active=barrier_share(stats.barrier_active,
                                                          config.mpc.horizon),
                       **estimator_metrics(record.q, record.v, record.estimate,
                                           record.estimator_times, p.pin_model))  # fmt: skip
     return RunResult(task, config, record, metrics, plan.solve_time if plan else 0.0, plan,
-                     record.fell, record.reason, time.perf_counter() - start,
-                     tuple(p.params.torque_limits), tuple(controller.stats.times))  # fmt: skip
+                     record.fell, record.reason, wall_time_s,
+                     tuple(p.params.torque_limits), tuple(stats.times))  # fmt: skip
 
 
 def format_summary(result: RunResult) -> str:

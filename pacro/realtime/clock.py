@@ -11,7 +11,7 @@ from __future__ import annotations
 import gc
 import os
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator, Mapping
 from contextlib import contextmanager
 
 from .._numbers import is_finite
@@ -91,8 +91,8 @@ def check_seconds(settings: object, *names: str) -> None:
 def realtime_priority(priority: int | None) -> str:
     """Run the calling thread under ``SCHED_FIFO`` at ``priority`` where the OS allows.
 
-    The loop's thread only: the middleware's threads and a solver process keep the normal
-    scheduler. Returns what the thread runs under, for the record.
+    The calling thread only (the middleware's threads: :class:`HelperThreads`). Returns what
+    the thread runs under, for the record.
     """
     if priority is None:
         return "normal (not asked)"
@@ -124,3 +124,63 @@ def loop_thread(priority: int | None) -> Iterator[str]:
         gc.unfreeze()
         if previous is not None and scheduling.startswith("SCHED_FIFO"):
             os.sched_setscheduler(0, *previous)
+
+
+class HelperThreads:
+    """Other threads of this process that a loop depends on, raised to ``SCHED_FIFO`` (restore).
+
+    The middleware's receive and transmit threads: at the normal scheduler, any busy process
+    on the core takes their turn and the loop hears nothing for tens of milliseconds. They run
+    one level below the loop (they wait on sockets and do little), so they preempt everything
+    but the loop and never interrupt a tick.
+
+    Args:
+        priority: The loop's ``SCHED_FIFO`` priority (``None``: leave every thread alone).
+        find: The threads to raise, thread id to name, as they exist when :meth:`take` is
+            called (e.g. :func:`pacro.wire.middleware_threads`).
+    """
+
+    def __init__(self, priority: int | None, find: Callable[[], Mapping[int, str]]) -> None:
+        self.priority = None if priority is None else max(1, priority - 1)
+        self.find = find
+        self._previous: dict[int, tuple[int, os.sched_param]] = {}
+        self.names: list[str] = []
+        self.refused = ""
+
+    def take(self) -> str:
+        """Raise the threads that exist now (again after a reconnect); what they run under."""
+        if self.priority is None:
+            return "middleware threads normal (not asked)"
+        for tid, name in self.find().items():
+            if tid in self._previous:
+                continue
+            try:
+                previous = os.sched_getscheduler(tid), os.sched_getparam(tid)
+                os.sched_setscheduler(tid, os.SCHED_FIFO, os.sched_param(self.priority))
+            except ProcessLookupError:  # it ended meanwhile
+                continue
+            except (AttributeError, OSError) as e:
+                self.refused = f"middleware threads normal (SCHED_FIFO refused: {e})"
+                return self.refused
+            self._previous[tid] = previous
+            self.names.append(name)
+        return self.describe()
+
+    def describe(self) -> str:
+        """What the raised threads run under, for the record."""
+        if self.priority is None:
+            return "middleware threads normal (not asked)"
+        if self.refused:
+            return self.refused
+        return f"middleware threads ({', '.join(sorted(self.names)) or 'none'}) " \
+            f"SCHED_FIFO {self.priority}"  # fmt: skip
+
+    def restore(self) -> None:
+        """Put every raised thread's scheduler back (the ones still alive)."""
+        for tid, previous in self._previous.items():
+            try:
+                os.sched_setscheduler(tid, *previous)
+            except OSError:
+                pass
+        self._previous.clear()
+        self.names.clear()

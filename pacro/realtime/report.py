@@ -1,20 +1,26 @@
 """What a wall-clock run measured, as one-line summaries and record files.
 
-The robot side writes ``robot.json`` (resolved settings, outcome, tip error, ticks missed,
-measurement-to-torque latency, its own work per tick, mode changes, dropped commands) and
-``robot.npz`` (per tick); the controller side ``controller.json`` and ``controller.npz``.
+The robot side writes the run folder every ``pacro run-*`` writes (:mod:`pacro.runs`:
+``summary.json`` with the resolved settings and the same figures, ``run.npz``, the plots and
+``index.html``), measured as a simulated run is (:func:`pacro.control.measure_run`), with the
+wall clock's own figures under ``summary.json``'s ``wall_clock`` (ticks missed,
+measurement-to-torque latency, its own work per tick, mode changes, dropped commands) and its
+per-tick arrays in ``wall_clock.npz``. The controller side writes ``controller.json`` and
+``controller.npz``.
 """
 
 from __future__ import annotations
 
 import io
 import json
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from .._io import write_atomic
-from ..control import settings_record, tracking_errors
+from ..control import RunResult, measure_run, tracking_errors
+from ..runs import SimulationRecord, save_run, write_run_page
 from ..runs.record import pendulum_angle_deg
 from .robot import MODES, RobotRecord
 from .serve import ServeRecord
@@ -46,7 +52,7 @@ def robot_figures(record: RobotRecord, prepared) -> dict:
             if n else float("nan"),
             "latency_ms": _percentiles(record.latency), "work_ms": _percentiles(record.work),
             "events": [[t, what] for t, what in record.events],
-            "scheduling": record.scheduling,
+            "scheduling": record.scheduling, "middleware": record.middleware,
             "dropped": record.dropped}  # fmt: skip
 
 
@@ -73,6 +79,7 @@ def serve_figures(record: ServeRecord) -> dict:
     """The controller side's figures: tick and estimator times, drops, why it stopped."""
     return {"reason": record.reason, "readings": int(record.t.size),
             "skipped": record.skipped, "scheduling": record.scheduling,
+            "middleware": record.middleware,
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
             "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
             "dropped": record.dropped}  # fmt: skip
@@ -103,17 +110,64 @@ def _npz(**arrays: np.ndarray) -> bytes:
     return buffer.getvalue()
 
 
-def write_robot_record(record: RobotRecord, task, prepared, out_dir: str | Path) -> list[Path]:
-    """``robot.json`` (settings and figures) and ``robot.npz`` (per tick) in ``out_dir``."""
+@dataclass(frozen=True)
+class WallClockRun:
+    """A wall-clock run as the run folder takes it (:class:`pacro.runs.RunLike`).
+
+    Attributes:
+        result: The plant's record measured as every run is (no solves: they ran elsewhere).
+        figures: The wall clock's own (:func:`robot_figures`).
+    """
+
+    result: RunResult
+    figures: dict
+
+    @property
+    def record(self) -> SimulationRecord:
+        """Every tick's data."""
+        return self.result.record
+
+    @property
+    def preplan(self):
+        """PMPC's plan (``None`` otherwise)."""
+        return self.result.preplan
+
+    @property
+    def torque_limits(self) -> tuple[float, ...]:
+        """The arm's torque limits [N m]."""
+        return self.result.torque_limits
+
+    @property
+    def task(self):
+        """The task."""
+        return self.result.task
+
+    def summary(self) -> dict:
+        """A run's summary, with the wall clock's figures under ``wall_clock``."""
+        return {**self.result.summary(), "wall_clock": self.figures}
+
+
+def wall_clock_run(record: RobotRecord, task, prepared) -> WallClockRun:
+    """The robot side's record as a run (:class:`WallClockRun`)."""
+    n = record.t.size
+    sim = SimulationRecord(record.t, record.q, record.v, record.tau, record.tip, record.pivot,
+                           prepared.target.p[:n], pendulum_angle_deg(record.pivot, record.tip),
+                           record.fell, record.reason)  # fmt: skip
+    dt = float(prepared.config.mpc.sim_dt)
+    result = measure_run(task, prepared, sim, None, n * dt)
+    return WallClockRun(result, robot_figures(record, prepared))
+
+
+def write_robot_record(record: RobotRecord, task, prepared, out_dir: str | Path,
+                       plots: bool = True) -> list[Path]:  # fmt: skip
+    """The run folder of the robot side in ``out_dir`` (and ``wall_clock.npz``, per tick)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    summary = {**settings_record(task, prepared.config),
-               "wall_clock": robot_figures(record, prepared)}  # fmt: skip
-    paths = [out / "robot.json", out / "robot.npz"]
-    write_atomic(paths[0], json.dumps(summary, indent=2, default=float))
-    write_atomic(paths[1], _npz(t=record.t, q=record.q, v=record.v, tau=record.tau,
-                                tip=record.tip, pivot=record.pivot, mode=record.mode,
-                                latency=record.latency, work=record.work))  # fmt: skip
+    paths = save_run(wall_clock_run(record, task, prepared), out, plots=plots)
+    paths.append(out / "wall_clock.npz")
+    write_atomic(paths[-1], _npz(t=record.t, mode=record.mode, latency=record.latency,
+                                 work=record.work, sent=record.sent))  # fmt: skip
+    paths.append(write_run_page(out))
     return paths
 
 
@@ -125,6 +179,7 @@ def write_serve_record(record: ServeRecord, out_dir: str | Path) -> list[Path]:
     write_atomic(paths[0], json.dumps(serve_figures(record), indent=2, default=float))
     write_atomic(paths[1], _npz(t=record.t, estimate=record.estimate, tau=record.tau,
                                 tick=record.tick, estimator=record.estimator,
-                                solves=record.solves))  # fmt: skip
+                                solves=record.solves, received=record.received,
+                                answered=record.answered))  # fmt: skip
     return paths
 

@@ -17,7 +17,7 @@ from __future__ import annotations
 import threading
 import time
 from collections import deque
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import mujoco
@@ -28,8 +28,18 @@ from ..exceptions import ParameterError
 from ..models import N_ARM
 from ..rig import Actuator, MotionCapture, Sensor
 from ..runs.record import pendulum_angle_deg
-from ..wire import Bounds, Gate, JointReading, Link, MarkerFrame, Status, encode, warm_up
-from .clock import Ticker, check_seconds, loop_thread
+from ..wire import (
+    Bounds,
+    Gate,
+    JointReading,
+    Link,
+    MarkerFrame,
+    Status,
+    encode,
+    middleware_threads,
+    warm_up,
+)
+from .clock import HelperThreads, Ticker, check_seconds, loop_thread
 
 if TYPE_CHECKING:
     from ..control.run import PreparedRun
@@ -86,6 +96,10 @@ class RobotRecord:
         reason: Why the run ended.
         dropped: The command gate's counts.
         scheduling: What the loop's thread ran under.
+        middleware: What the middleware's threads ran under
+            (:class:`~pacro.realtime.clock.HelperThreads`).
+        sent: Per tick, when its reading went out (``time.monotonic``, shared by the
+            processes of a machine; NaN where none did) [s].
     """
 
     t: np.ndarray
@@ -103,6 +117,8 @@ class RobotRecord:
     reason: str
     dropped: dict[str, int]
     scheduling: str = ""
+    middleware: str = ""
+    sent: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 def bounds_of(mj_model: mujoco.MjModel, torque_limits) -> Bounds:
@@ -128,6 +144,7 @@ class RobotStandIn:
         warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or RobotSettings()
         self.scheduling = ""  # what the loop's thread ran under (set by run)
+        self.helpers = HelperThreads(self.s.priority, middleware_threads)
         self.stop = stop or threading.Event()
         cfg = prepared.config
         self.model = prepared.mj_model
@@ -154,6 +171,7 @@ class RobotStandIn:
         self._ended_by_peer = ""
         self._sent: dict[float, float] = {}
         self._latency: deque = deque()
+        self._sent_at = np.zeros(0)  # per step, when its reading went out (time.monotonic)
         link.subscribe("joint_commands", self._on_command)
         link.on_status(self._on_status)
 
@@ -187,7 +205,10 @@ class RobotStandIn:
         The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
         with loop_thread(self.s.priority) as self.scheduling:
-            return self._run()
+            try:
+                return self._run()
+            finally:
+                self.helpers.restore()
 
     def _run(self) -> RobotRecord:
         m, d = self.model, self.data
@@ -196,6 +217,7 @@ class RobotStandIn:
         q, v = np.zeros((n, m.nq)), np.zeros((n, m.nv))
         tau, tip, pivot = np.zeros((n, m.nu)), np.zeros((n, 3)), np.zeros((n, 3))
         mode, work = np.zeros(n, dtype=np.int8), np.zeros(n)
+        self._sent_at = np.full(n, np.nan)
         events: list[tuple[float, str]] = []
         mujoco.mj_resetData(m, d)
         d.qpos[:] = self.p.q0
@@ -214,6 +236,7 @@ class RobotStandIn:
                                     work[:0], events, False,
                                     "stopped before a controller was ready"
                                     if self.stop.is_set() else "no controller came")
+        self.helpers.take()  # the link is up: its threads exist now
         self._sent.clear()
         self._send(0, x)
         first = self._sent[0.0]
@@ -308,6 +331,8 @@ class RobotStandIn:
     def _publish_reading(self, k: int, reading: np.ndarray) -> None:
         stamp = k * self.dt
         self._sent[stamp] = time.monotonic()
+        if k < self._sent_at.size:
+            self._sent_at[k] = self._sent[stamp]
         if len(self._sent) > 512:  # readings a command can still answer
             self._sent.pop(next(iter(self._sent)))
         self.link.publish("joint_states", encode("joint_states", JointReading(
@@ -316,4 +341,5 @@ class RobotStandIn:
     def _record(self, t, q, v, tau, tip, pivot, mode, work, events, fell, reason) -> RobotRecord:
         return RobotRecord(t, q, v, tau, tip, pivot, mode, np.array(self._latency), work,
                            self.clock.missed, events, fell, reason, self.gate.counts(),
-                           self.scheduling)
+                           self.scheduling, self.helpers.describe(),
+                           self._sent_at[: t.size].copy())

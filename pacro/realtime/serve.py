@@ -27,8 +27,8 @@ from ..exceptions import ParameterError
 from ..models import N_ARM
 from ..rig import FrameMaker
 from ..rig.sensing import EstimatedSensing
-from ..wire import Gate, Link, Status, TorqueCommand, encode, warm_up
-from .clock import check_seconds, loop_thread
+from ..wire import Gate, Link, Status, TorqueCommand, encode, middleware_threads, warm_up
+from .clock import HelperThreads, check_seconds, loop_thread
 from .robot import bounds_of
 from .solver import SolverError, steps_for
 
@@ -76,6 +76,11 @@ class ServeRecord:
         skipped: Readings passed over because a newer one was already waiting.
         solves: Wall time of each solve of the solver process [s] (empty for the LQR).
         scheduling: What the loop's thread ran under.
+        middleware: What the middleware's threads ran under
+            (:class:`~pacro.realtime.clock.HelperThreads`).
+        received: Per reading answered, when it arrived (``time.monotonic``, the clock the
+            robot's :attr:`~pacro.realtime.robot.RobotRecord.sent` is on) [s].
+        answered: Per reading answered, when its torques went out (same clock) [s].
     """
 
     t: np.ndarray
@@ -88,6 +93,9 @@ class ServeRecord:
     skipped: int = 0
     solves: np.ndarray = field(default_factory=lambda: np.zeros(0))
     scheduling: str = ""
+    middleware: str = ""
+    received: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    answered: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class ControllerServer:
@@ -112,6 +120,7 @@ class ControllerServer:
         warm_up()  # the codecs are built now, not on the loop's first messages
         self.s = settings or ServeSettings()
         self.scheduling = ""  # what the loop's thread ran under (set by run)
+        self.helpers = HelperThreads(self.s.priority, middleware_threads)
         self.stop = stop or threading.Event()
         cfg = prepared.config
         self.dt = float(cfg.mpc.sim_dt)
@@ -151,9 +160,10 @@ class ControllerServer:
         return time.monotonic() - self._t0
 
     def _on_reading(self, data: bytes, arrival: float) -> None:
+        received = time.monotonic()  # the machine's clock: the robot's send times are on it
         msg = self.gates["joint_states"].admit(data, arrival)
         if msg is not None:
-            self._readings.put(msg)
+            self._readings.put((msg, received))
 
     def _on_markers(self, data: bytes, arrival: float) -> None:
         msg = self.gates["markers"].admit(data, arrival)
@@ -174,12 +184,16 @@ class ControllerServer:
         The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
         with loop_thread(self.s.priority) as self.scheduling:
-            return self._run()
+            try:
+                return self._run()
+            finally:
+                self.helpers.restore()
 
     def _run(self) -> ServeRecord:
         n = self.steps + 1
         t, est = np.zeros(n), np.zeros((n, 2 * self.p.pin_model.nq))
         tau, tick, est_time = np.zeros((n, N_ARM)), np.zeros(n), np.zeros(n)
+        self._received, self._answered = received, answered = np.zeros(n), np.zeros(n)
         controller, f = self.p.controller, self.filter
         for _ in range(2):  # one step of each at rest first: the first real one is not slower
             controller.reset(self.x0.copy())
@@ -200,12 +214,13 @@ class ControllerServer:
         while first is None:  # ready, until the robot's first reading
             self._status("ready")
             try:
-                first = self._readings.get(timeout=0.05)
+                first, arrived = self._readings.get(timeout=0.05)
             except queue.Empty:
                 if self.stop.is_set():
                     return self._record(t, est, tau, tick, est_time, 0, "stopped (signal)")
                 if time.monotonic() - waited > self.s.start_timeout_s:
                     return self._record(t, est, tau, tick, est_time, 0, "no robot came")
+        self.helpers.take()  # the link is up: its threads exist now
         # Start where the robot is (a restarted controller joins a run under way): the arm at
         # its reading, the pendulum upright and everything at rest until the filter knows more.
         x_init = self.x0.copy()
@@ -220,6 +235,7 @@ class ControllerServer:
             next_solve = round(first.stamp / self.dt) + self.factor
         self._status("running")
         reading, i, reason = first, 0, ""
+
         stamp = first.stamp
         sent = np.zeros(N_ARM)
         while True:
@@ -275,12 +291,13 @@ class ControllerServer:
                                                        TorqueCommand(stamp, sent.copy())))
             if i < n:
                 t[i], est[i], tau[i] = stamp, x, sent
+                received[i], answered[i] = arrived, time.monotonic()
                 tick[i], est_time[i] = time.perf_counter() - begin, e1 - e0
             i += 1
             try:
-                reading = self._readings.get(timeout=self.s.watchdog_s)
+                reading, arrived = self._readings.get(timeout=self.s.watchdog_s)
                 while not self._readings.empty():  # behind: act on the newest reading
-                    reading = self._readings.get_nowait()
+                    reading, arrived = self._readings.get_nowait()
                     self.skipped += 1
             except queue.Empty:
                 if self._ended.is_set():
@@ -309,7 +326,9 @@ class ControllerServer:
     def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
         return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
                            {k: g.counts() for k, g in self.gates.items()}, self.skipped,
-                           np.array(self.solve_times), self.scheduling)
+                           np.array(self.solve_times), self.scheduling,
+                           self.helpers.describe(), self._received[:n].copy(),
+                           self._answered[:n].copy())
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:

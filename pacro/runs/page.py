@@ -136,6 +136,15 @@ def _data_uri(path: Path, mime: str) -> str:
     return f"data:{mime};base64," + base64.b64encode(path.read_bytes()).decode()
 
 
+def _wall_clock_value(value) -> str:
+    """A wall-clock figure: percentiles as p50 / p99 / max, counts by name, events listed."""
+    if isinstance(value, dict):
+        return ", ".join(f"{html.escape(str(k))} {_fmt(v)}" for k, v in value.items())
+    if isinstance(value, list):
+        return "<br>".join(html.escape(" ".join(map(str, e))) for e in value) or "none"
+    return _fmt(value)
+
+
 def write_run_page(folder: str | os.PathLike) -> Path:
     """Write ``FOLDER/index.html`` from the files of a run folder (all embedded).
 
@@ -157,6 +166,10 @@ def write_run_page(folder: str | os.PathLike) -> Path:
              for label, value in _setup_rows(cfg)]  # fmt: skip
     parts = [f"<h1>{html.escape(title)}</h1>", f"<p>{html.escape(lead)}</p>",
              "<table>" + "".join(rows) + "</table>"]  # fmt: skip
+    if isinstance(s.get("wall_clock"), dict):  # a wall-clock run (pacro robot --out)
+        parts.append("<h2>Wall clock</h2><table>" + "".join(
+            f"<tr><th>{html.escape(k)}</th><td>{_wall_clock_value(v)}</td></tr>"
+            for k, v in s["wall_clock"].items()) + "</table>")  # fmt: skip
     video = run.folder / "run.mp4"
     if video.is_file():
         parts.append("<h2>Video</h2><video controls autoplay muted loop playsinline "

@@ -19,9 +19,10 @@ from .messages import (
                        type_hash,
                        warm_up,
 )
-from .transport import DEFAULT_PORT, Link, LinkError, LinkSettings
+from .transport import CALLBACKS, DEFAULT_PORT, Link, LinkError, LinkSettings, middleware_threads
 
 __all__ = [
+    "CALLBACKS",
     "DEFAULT_PORT",
     "DROP_REASONS",
     "JOINTS",
@@ -38,6 +39,7 @@ __all__ = [
     "decode",
     "encode",
     "message_definition",
+    "middleware_threads",
     "type_hash",
     "warm_up",
 ]

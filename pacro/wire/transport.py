@@ -14,6 +14,8 @@ from __future__ import annotations
 
 import ipaddress
 import json
+import os
+import re
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -27,6 +29,34 @@ if TYPE_CHECKING:
 
 DEFAULT_PORT = 7447
 """Zenoh's own default port; the robot side listens on it unless told otherwise."""
+
+CALLBACKS = ("receive-thread", "python-thread")
+"""Where a :class:`Link` hands received messages over (:attr:`LinkSettings.callbacks`)."""
+
+_ZENOH_THREAD = re.compile(r"(app|acc|net|rx|tx)-\d+")
+"""The names of Zenoh's runtime threads (application, acceptor, network, receive, transmit)."""
+
+
+def middleware_threads() -> dict[int, str]:
+    """Zenoh's runtime threads in this process, thread id to name (empty where not Linux).
+
+    They are made as the session needs them (the receive and transmit threads once a peer is
+    connected), and shared by every session of the process.
+    """
+    try:
+        tids = os.listdir("/proc/self/task")
+    except OSError:
+        return {}
+    threads = {}
+    for tid in tids:
+        try:
+            with open(f"/proc/self/task/{tid}/comm") as f:
+                name = f.read().strip()
+        except OSError:  # the thread ended meanwhile
+            continue
+        if _ZENOH_THREAD.fullmatch(name):
+            threads[int(tid)] = name
+    return threads
 
 
 class LinkError(InputError):
@@ -60,6 +90,12 @@ class LinkSettings:
         peer: ``host:port`` the connecting side dials (default ``host:port``).
         domain: ROS 2 domain id, the keys' first part.
         namespace: The topics' namespace (``/pacro/joint_states`` ...).
+        callbacks: Where received messages are handed over: ``"receive-thread"``, on Zenoh's
+            receive thread itself (which a loop raises to its priority:
+            :class:`~pacro.realtime.clock.HelperThreads`), or ``"python-thread"``,
+            zenoh-python's default, a Python thread of its own at the normal scheduler (a slow
+            callback then does not hold up Zenoh's receive thread, but any busy process on the
+            core delays every message).
     """
 
     host: str = "127.0.0.1"
@@ -68,6 +104,7 @@ class LinkSettings:
     peer: str | None = None
     domain: int = 0
     namespace: str = "pacro"
+    callbacks: str = "receive-thread"
 
     def __post_init__(self) -> None:
         _check_host("host", self.host)
@@ -82,6 +119,8 @@ class LinkSettings:
             raise ParameterError("domain", self.domain, "a ROS 2 domain id in [0, 232]")
         if not self.namespace.replace("_", "").isalnum():
             raise ParameterError("namespace", self.namespace, "letters, digits and _")
+        if self.callbacks not in CALLBACKS:
+            raise ParameterError("callbacks", self.callbacks, " or ".join(CALLBACKS))
 
     @property
     def endpoint(self) -> str:
@@ -117,7 +156,8 @@ class Link:
     """One side's Zenoh session: publish and receive pacro's topics (built once; close).
 
     Received messages go, as raw CDR bytes with the receiver's arrival time, to the callback
-    given per topic; the callback runs on Zenoh's thread and should only queue or store.
+    given per topic; the callback runs on Zenoh's receive thread (not a Python thread of
+    zenoh-python's: :meth:`subscribe`) and should only queue or store.
 
     Args:
         settings: Where to listen or what to dial.
@@ -176,8 +216,15 @@ class Link:
                 recorder.add(topic, data, arrival)
             callback(data, arrival)
 
+        import zenoh
+
+        # On Zenoh's receive thread by default: zenoh-python's own Python thread runs at the
+        # normal scheduler, and any busy process on the core delayed it by tens of
+        # milliseconds (the loop heard nothing; docs/realtime.md).
+        handler = zenoh.handlers.Callback(
+            on_sample, indirect=self.settings.callbacks == "python-thread")
         self._subscribers.append(self.session.declare_subscriber(self.settings.key(topic),
-                                                                 on_sample))  # fmt: skip
+                                                                 handler))  # fmt: skip
 
     def send_status(self, status: Status) -> None:
         """Say what this side does (``status``)."""
