@@ -50,11 +50,11 @@ def _burn(until: float) -> None:  # pragma: no cover - a child process
 
 
 def one(controller: str, task: str, seed: int, duration: float, out: Path, port: int,
-        callbacks: str = "receive-thread") -> dict:  # fmt: skip
+        callbacks: str = "receive-thread", solver_threads: int = 1) -> dict:  # fmt: skip
     """One pair of processes and the same run in process; reused when ``row.json`` exists."""
     if (out / "row.json").is_file():
         return json.loads((out / "row.json").read_text())
-    row = _one(controller, task, seed, duration, out, port, callbacks)
+    row = _one(controller, task, seed, duration, out, port, callbacks, solver_threads)
     write_atomic(out / "row.json", json.dumps(row, indent=2))
     return row
 
@@ -75,7 +75,7 @@ def _legs(out: Path) -> dict:
 
 
 def _one(controller: str, task: str, seed: int, duration: float, out: Path, port: int,
-         callbacks: str) -> dict:  # fmt: skip
+         callbacks: str, solver_threads: int) -> dict:  # fmt: skip
     common = ["--task", task, "--seed", str(seed), "--duration", str(duration), "--port",
               str(port), "--controller", controller, "--callbacks", callbacks]
     env = {**os.environ, "PYTHONUNBUFFERED": "1"}
@@ -86,7 +86,8 @@ def _one(controller: str, task: str, seed: int, duration: float, out: Path, port
         if not line and robot.poll() is not None:
             raise RuntimeError(f"robot did not start: {robot.stdout.read()}")
     serve = subprocess.Popen([*_pinned(1), sys.executable, "-m", "pacro.cli", "serve", *common,
-                              "--out", str(out / "controller")], stdout=subprocess.PIPE,
+                              "--out", str(out / "controller"), "--solver-threads",
+                              str(solver_threads)], stdout=subprocess.PIPE,
                              stderr=subprocess.STDOUT, text=True, env=env)
     r_out, _ = robot.communicate(timeout=duration + 300)
     s_out, _ = serve.communicate(timeout=120)
@@ -98,6 +99,7 @@ def _one(controller: str, task: str, seed: int, duration: float, out: Path, port
     wall = robot_json["wall_clock"]
     return {"controller": controller, "task": task, "seed": seed, "outcome": wall["outcome"],
             "solves": served["solves"], "solve_ms": served["solve_ms"],
+            "solver_threads": served.get("solver_threads"),
             "error_m": wall["run_position_error_m"],
             "sim_error_m": float(sim.metrics.run_position_error_m), "sim_outcome": sim.outcome,
             "missed_per_10k": wall["missed_per_10k"], "latency_ms": wall["latency_ms"],
@@ -122,7 +124,9 @@ def page(rows: list[dict], command: str, probe: float, commit: str, load: int = 
                      (side, r["scheduling"][side]) for r in rows for side in r["scheduling"]}))
              + "; " + ", ".join(f"{side} {value}" for side, value in sorted({
                  (side, r["middleware"][side]) for r in rows for side in r["middleware"]}))
-             + f". Received messages handed over on the {callbacks} (`--callbacks`). "
+             + f". Received messages handed over on the {callbacks} (`--callbacks`); "
+             + "Crocoddyl's threads in the solver process: " + ", ".join(sorted({
+                 str(r.get("solver_threads")) for r in rows if r["solves"]})) + ". "
              + (f"**{load} busy processes** (normal priority, any core) ran beside both sides "
                 "the whole time (`--load`): the issue's goals are for an idle machine. "
                 if load else "")
@@ -195,6 +199,7 @@ def main() -> None:
     ap.add_argument("--tasks", default=",".join(TASKS))
     ap.add_argument("--load", type=int, default=0)
     ap.add_argument("--callbacks", choices=CALLBACKS, default=CALLBACKS[0])
+    ap.add_argument("--solver-threads", type=int, default=1)
     ap.add_argument("--out", type=Path, default=ROOT / "benchmarks" / "results" / "realtime")
     a = ap.parse_args()
     tasks = a.tasks.split(",")
@@ -214,7 +219,8 @@ def main() -> None:
                 for seed in range(a.seeds):
                     folder = a.out / "runs" / f"{controller}-{task}-{seed}"
                     rows.append(one(controller, task, seed, a.duration, folder,
-                                    7447 + len(rows), a.callbacks))  # fmt: skip
+                                    7447 + len(rows), a.callbacks,
+                                    a.solver_threads))  # fmt: skip
                     time.sleep(0.5)
     finally:
         for b in burners:
@@ -224,6 +230,7 @@ def main() -> None:
             ("duration", f"{a.duration:g}", "60"), ("seeds", str(a.seeds), "3"),
             ("controllers", a.controllers, "lqr,mpc,pmpc"), ("tasks", a.tasks, ",".join(TASKS)),
             ("load", str(a.load), "0"), ("callbacks", a.callbacks, CALLBACKS[0]),
+            ("solver-threads", str(a.solver_threads), "1"),
             ("out", str(a.out.relative_to(ROOT)) if a.out.is_relative_to(ROOT) else str(a.out),
              "benchmarks/results/realtime")) if value != default)
     for row in rows:  # what each side's loop ran under, from its own record

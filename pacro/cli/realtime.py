@@ -149,13 +149,16 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
               show_default=True, help="No joint reading for this long: stop commanding [s].")
 @click.option("--wait", "start_timeout", type=click.FloatRange(min=0, min_open=True),
               default=60.0, show_default=True, help="Wait this long for the robot [s].")
+@click.option("--solver-threads", type=click.IntRange(min=1), default=1, show_default=True,
+              help="Crocoddyl's threads in MPC's and PMPC's solver process (1: two threads "
+              "on the core the loop shares wait on each other; docs/realtime.md).")
 @click.option("--keep-serving", is_flag=True, help="After a run, wait for the next (a robot "
               "restarted): records go to OUT/run-1, OUT/run-2, ...; SIGINT or SIGTERM ends.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Write the controller's record here.")
 @_handle_errors
-def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_serving: bool,
-                  out_dir: Path | None, **o: Any) -> None:  # fmt: skip
+def serve_command(peer: str | None, watchdog: float, start_timeout: float, solver_threads: int,
+                  keep_serving: bool, out_dir: Path | None, **o: Any) -> None:  # fmt: skip
     """The controller as a process: estimator and policy at every reading the robot sends.
 
     Connects to the robot (--peer, or --host:--port), says it is ready, and answers every
@@ -179,7 +182,8 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, keep_
     if prepared.config.controller in ("mpc", "pmpc"):
         from ..realtime.solver import SolverProcess
 
-        solver = SolverProcess(task, prepared.config, prepared.config.mpc.horizon)
+        solver = SolverProcess(task, prepared.config, prepared.config.mpc.horizon,
+                               solver_threads)
     link = Link(link_settings, RunClock(), ("joint_commands", "status"))
     runs = 0
     try:

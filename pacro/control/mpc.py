@@ -206,6 +206,21 @@ class MpcController:
         return xf
 
     # -- public API -------------------------------------------------------------------------
+    @property
+    def threads(self) -> int:
+        """Crocoddyl's threads for the nodes' dynamics and derivatives (its build's default).
+
+        ``pacro serve``'s solver process sets it (``--solver-threads``): two threads on a core
+        the loop shares wait on each other.
+        """
+        return int(self.problem.nthreads)
+
+    @threads.setter
+    def threads(self, n: int) -> None:
+        if not (isinstance(n, int) and n >= 1):
+            raise ParameterError("threads", n, "an integer >= 1")
+        self.problem.nthreads = n
+
     def adapt_inertia(self, extra: np.ndarray) -> None:
         """Solve with the arm joints' rotor inertia raised by ``extra`` [kg m^2] (4 values).
 

@@ -82,6 +82,7 @@ def serve_figures(record: ServeRecord) -> dict:
             "middleware": record.middleware,
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
             "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
+            "solver_threads": record.solver_threads,
             "dropped": record.dropped}  # fmt: skip
 
 

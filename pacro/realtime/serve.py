@@ -81,6 +81,8 @@ class ServeRecord:
         received: Per reading answered, when it arrived (``time.monotonic``, the clock the
             robot's :attr:`~pacro.realtime.robot.RobotRecord.sent` is on) [s].
         answered: Per reading answered, when its torques went out (same clock) [s].
+        solver_threads: Crocoddyl's threads in the solver process (``None``: no solver
+            process, or its build's default).
     """
 
     t: np.ndarray
@@ -96,6 +98,7 @@ class ServeRecord:
     middleware: str = ""
     received: np.ndarray = field(default_factory=lambda: np.zeros(0))
     answered: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    solver_threads: int | None = None
 
 
 class ControllerServer:
@@ -328,7 +331,8 @@ class ControllerServer:
                            {k: g.counts() for k, g in self.gates.items()}, self.skipped,
                            np.array(self.solve_times), self.scheduling,
                            self.helpers.describe(), self._received[:n].copy(),
-                           self._answered[:n].copy())
+                           self._answered[:n].copy(),
+                           None if self.solver is None else self.solver.threads)
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:

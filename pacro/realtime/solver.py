@@ -20,7 +20,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import PacroError
+from ..exceptions import PacroError, ParameterError
 from ..models import N_ARM
 
 START_TIMEOUT_S = 300.0
@@ -31,7 +31,8 @@ class SolverError(PacroError):
     """The solver process failed or stopped answering."""
 
 
-def _main(conn, task, settings, nodes: int) -> None:  # pragma: no cover - a child process
+def _main(conn, task, settings, nodes: int,
+          threads: int | None) -> None:  # pragma: no cover - a child process  # fmt: skip
     from ..control import prepare
 
     try:
@@ -39,6 +40,8 @@ def _main(conn, task, settings, nodes: int) -> None:  # pragma: no cover - a chi
     except OSError:
         pass
     controller = prepare(task, settings).controller
+    if threads is not None:
+        controller.threads = threads
     policy = controller.policy(nodes)
     conn.send(("ready",))
     while True:
@@ -68,15 +71,20 @@ class SolverProcess:
         task: The run's task.
         settings: Its resolved settings (an MPC or PMPC controller).
         nodes: Nodes per policy: enough to act until the next solution arrives.
+        threads: Crocoddyl's threads in the solve (``None``: its build's default;
+            :attr:`pacro.control.mpc.MpcController.threads`).
 
     Raises:
         SolverError: The process did not come up within :data:`START_TIMEOUT_S`.
     """
 
-    def __init__(self, task, settings, nodes: int) -> None:
+    def __init__(self, task, settings, nodes: int, threads: int | None = 1) -> None:
+        if threads is not None and not (isinstance(threads, int) and threads >= 1):
+            raise ParameterError("threads", threads, "None or an integer >= 1")
+        self.threads = threads
         ctx = mp.get_context("spawn")
         self._conn, child = ctx.Pipe()
-        self.process = ctx.Process(target=_main, args=(child, task, settings, nodes),
+        self.process = ctx.Process(target=_main, args=(child, task, settings, nodes, threads),
                                    daemon=True, name="pacro-solver")  # fmt: skip
         self.process.start()
         child.close()
