@@ -139,6 +139,31 @@ def test_a_killed_controller_leaves_the_robot_in_a_safe_hold_and_its_record_whol
     assert code in (0, 1)  # the pendulum may fall once nobody balances it: a result
 
 
+def test_a_controller_on_standby_takes_over_and_the_run_goes_on(tmp_path):
+    """The active controller is SIGKILLed mid-run; the robot holds safe for its watchdog,
+    the standby takes over at once, the robot hands control back, the pendulum stays up."""
+    port = _port()
+    robot = _start("robot", port, tmp_path / "r", "--duration", "5", "--watchdog", "0.02")
+    _wait_for(robot, "listening")
+    standby = _start("serve", port, tmp_path / "s", "--duration", "5", "--standby")
+    _wait_for(standby, "(standby)")
+    active = _start("serve", port, tmp_path / "c", "--duration", "5")
+    _wait_for(active, "serve:")
+    time.sleep(2.0)  # the run is under way
+    active.send_signal(signal.SIGKILL)
+    active.wait(timeout=10)
+    code_r, out_r = _finish(robot)
+    code_s, out_s = _finish(standby)
+    assert code_r == 0 and code_s == 0, out_r + out_s
+    figures = json.loads((tmp_path / "r" / "summary.json").read_text())["wall_clock"]
+    assert figures["outcome"] == "balanced" and figures["run_position_error_m"] < 0.02
+    events = [what for _, what in figures["events"]]
+    assert events[:2] == ["safe-hold: no command for 20 ms", "running: commands again"], events
+    assert 0 < figures["safe_hold_share"] < 0.02  # a few ticks of 2500
+    served = json.loads((tmp_path / "s" / "controller.json").read_text())
+    assert 1.0 < served["took_over"] < 5.0 and "took over at" in out_s, out_s
+
+
 def test_a_silent_robot_stops_the_controller_and_sigterm_stops_both_cleanly(tmp_path):
     port = _port()
     robot = _start("robot", port, tmp_path / "r", "--duration", "4")

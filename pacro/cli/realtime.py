@@ -152,13 +152,16 @@ def robot_command(watchdog: float, no_resume: bool, start_timeout: float, out_di
 @click.option("--solver-threads", type=click.IntRange(min=1), default=1, show_default=True,
               help="Crocoddyl's threads in MPC's and PMPC's solver process (1: two threads "
               "on the core the loop shares wait on each other; docs/realtime.md).")
+@click.option("--standby", is_flag=True, help="Stand by beside the active controller: estimate, "
+              "send nothing, take over when the robot holds safe (its commands stopped).")
 @click.option("--keep-serving", is_flag=True, help="After a run, wait for the next (a robot "
               "restarted): records go to OUT/run-1, OUT/run-2, ...; SIGINT or SIGTERM ends.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False, path_type=Path),
               default=None, help="Write the controller's record here.")
 @_handle_errors
 def serve_command(peer: str | None, watchdog: float, start_timeout: float, solver_threads: int,
-                  keep_serving: bool, out_dir: Path | None, **o: Any) -> None:  # fmt: skip
+                  standby: bool, keep_serving: bool, out_dir: Path | None,
+                  **o: Any) -> None:  # fmt: skip
     """The controller as a process: estimator and policy at every reading the robot sends.
 
     Connects to the robot (--peer, or --host:--port), says it is ready, and answers every
@@ -173,7 +176,8 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, solve
     link_settings = LinkSettings(host=o["host"], port=o["port"], listen=False, peer=peer,
                                  callbacks=o["callbacks"])
     settings = ServeSettings(watchdog_s=watchdog, start_timeout_s=start_timeout,
-                             priority=o["rt_priority"] or None)
+                             priority=o["rt_priority"] or None,
+                             standby=standby)  # fmt: skip
     if out_dir is not None:
         check_writable_dir(out_dir)
     task, prepared = _prepared(o)
@@ -187,7 +191,8 @@ def serve_command(peer: str | None, watchdog: float, start_timeout: float, solve
     link = Link(link_settings, RunClock(), ("joint_commands", "status"))
     runs = 0
     try:
-        click.echo(f"serve: {prepared.config.controller} on {link_settings.endpoint}")
+        click.echo(f"serve: {prepared.config.controller} on {link_settings.endpoint}"
+                   + (" (standby)" if standby else ""))
         server = ControllerServer(prepared, link, settings, stop, solver)
         while True:
             record = server.run()

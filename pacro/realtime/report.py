@@ -82,7 +82,7 @@ def serve_figures(record: ServeRecord) -> dict:
             "middleware": record.middleware,
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
             "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
-            "solver_threads": record.solver_threads,
+            "solver_threads": record.solver_threads, "took_over": record.took_over,
             "dropped": record.dropped}  # fmt: skip
 
 
@@ -92,6 +92,8 @@ def serve_summary(record: ServeRecord) -> str:
     tick, est = f["tick_ms"], f["estimator_ms"]
     return "\n".join([
         f"serve: stopped: {f['reason']}",
+        *([f"took over at t = {f['took_over']:.3f} s (standby)"]
+          if f["took_over"] is not None else []),
         f"readings answered            {f['readings']} ({f['skipped']} passed over for newer)",
         f"tick (estimate + policy) [ms] p50 {tick['p50']:.3f}, p99 {tick['p99']:.3f}, "
         f"max {tick['max']:.3f}",

@@ -10,6 +10,12 @@ capture system measures.
 
 Nothing waits for anybody: a reading that does not come for ``watchdog_s`` stops the
 controller, which says so (``status``) and commands nothing more.
+
+A controller on standby (:attr:`ServeSettings.standby`) runs beside the active one: it
+estimates from every reading and frame, tells its estimator the torques the robot says it
+applied (the active controller's), solves and computes its own torques, and sends nothing.
+When the robot says it holds safe (no command for its watchdog: the active controller died or
+hung), it takes over from the next reading on, and the robot hands control back to it.
 """
 
 from __future__ import annotations
@@ -47,12 +53,15 @@ class ServeSettings:
         max_age_s: A reading or frame later than this beyond the fastest is stale [s].
         priority: ``SCHED_FIFO`` priority of the loop's thread where the OS allows it
             (``None``: the normal scheduler).
+        standby: Stand by beside an active controller and take over when the robot holds
+            safe (the module's docstring).
     """
 
     watchdog_s: float = 0.020  # [s]
     start_timeout_s: float = 60.0  # [s]
     max_age_s: float = 0.05  # [s]
     priority: int | None = 10
+    standby: bool = False
 
     def __post_init__(self) -> None:
         check_seconds(self, "watchdog_s", "start_timeout_s", "max_age_s")
@@ -68,7 +77,7 @@ class ServeRecord:
     Attributes:
         t: The readings' stamps [s].
         estimate: The estimated state (q, v) the policy acted on.
-        tau: Torques sent [N m].
+        tau: Torques sent (on standby: computed, sent once it took over) [N m].
         tick: Per reading, estimate + policy + send [s].
         estimator: Per reading, the estimator's share [s].
         reason: Why it stopped.
@@ -83,6 +92,8 @@ class ServeRecord:
         answered: Per reading answered, when its torques went out (same clock) [s].
         solver_threads: Crocoddyl's threads in the solver process (``None``: no solver
             process, or its build's default).
+        took_over: On standby: the stamp of the first reading it answered itself [s]
+            (``None``: it never took over, or it was not on standby).
     """
 
     t: np.ndarray
@@ -99,6 +110,7 @@ class ServeRecord:
     received: np.ndarray = field(default_factory=lambda: np.zeros(0))
     answered: np.ndarray = field(default_factory=lambda: np.zeros(0))
     solver_threads: int | None = None
+    took_over: float | None = None
 
 
 class ControllerServer:
@@ -158,6 +170,9 @@ class ControllerServer:
         link.subscribe("joint_states", self._on_reading)
         link.subscribe("markers", self._on_markers)
         link.on_status(self._on_status)
+        self._active = not self.s.standby  # this side sends torques
+        self._robot_holds = threading.Event()  # the robot said: safe hold
+        self.took_over: float | None = None
 
     def _clock(self) -> float:
         return time.monotonic() - self._t0
@@ -177,6 +192,8 @@ class ControllerServer:
     def _on_status(self, msg: Status) -> None:
         if msg.side == "robot" and msg.state == "ended":
             self._ended.set()
+        elif msg.side == "robot" and msg.state == "safe-hold":
+            self._robot_holds.set()
 
     def _status(self, state: str, level: int = 0, reason: str = "") -> None:
         self.link.send_status(Status(self._clock(), "controller", state, level, reason))
@@ -214,8 +231,11 @@ class ControllerServer:
         history: deque = deque(maxlen=64)  # (stamp, q_arm): the joints when a frame was taken
         waited = time.monotonic()
         first = None
+        waiting = "standby" if self.s.standby else "ready"  # the robot starts on "ready"
+        self._active, self.took_over = not self.s.standby, None
+        self._robot_holds.clear()
         while first is None:  # ready, until the robot's first reading
-            self._status("ready")
+            self._status(waiting)
             try:
                 first, arrived = self._readings.get(timeout=0.05)
             except queue.Empty:
@@ -236,7 +256,7 @@ class ControllerServer:
             self.solver.request(x_init, first.stamp, None)
             self._take(self.solver.poll(timeout=self.s.start_timeout_s))
             next_solve = round(first.stamp / self.dt) + self.factor
-        self._status("running")
+        self._status("standby" if self.s.standby else "running")
         reading, i, reason = first, 0, ""
 
         stamp = first.stamp
@@ -289,9 +309,16 @@ class ControllerServer:
             else:
                 sent[:] = u
             np.clip(sent, -self.limits, self.limits, out=sent)
-            f.apply(sent)
-            self.link.publish("joint_commands", encode("joint_commands",
-                                                       TorqueCommand(stamp, sent.copy())))
+            if not self._active and self._robot_holds.is_set():  # the active one is gone
+                self._active, self.took_over = True, stamp
+                self._status("running", 1, f"took over at t = {stamp:.3f} s: the robot held "
+                                           "safe")  # fmt: skip
+            if self._active:
+                f.apply(sent)
+                self.link.publish("joint_commands", encode("joint_commands",
+                                                           TorqueCommand(stamp, sent.copy())))
+            else:  # what acts on the plant: the active one's torques, as the robot applied them
+                f.apply(reading.tau)
             if i < n:
                 t[i], est[i], tau[i] = stamp, x, sent
                 received[i], answered[i] = arrived, time.monotonic()
@@ -332,7 +359,8 @@ class ControllerServer:
                            np.array(self.solve_times), self.scheduling,
                            self.helpers.describe(), self._received[:n].copy(),
                            self._answered[:n].copy(),
-                           None if self.solver is None else self.solver.threads)
+                           None if self.solver is None else self.solver.threads,
+                           self.took_over)
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:
