@@ -119,6 +119,7 @@ def test_mpc_solves_in_a_process_of_its_own_beside_the_loop(tmp_path):
     served = json.loads((tmp_path / "c" / "controller.json").read_text())
     # one solve per control period (8 ms at f 4) at most, and far more than one in 1.5 s
     assert 20 < served["solves"] <= 1.5 / 0.008 + 2
+    assert served["iterations_mean"] >= 1
     assert not any(c.is_running() and c.status() != psutil.STATUS_ZOMBIE for c in children)
 
 

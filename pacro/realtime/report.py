@@ -83,6 +83,8 @@ def serve_figures(record: ServeRecord) -> dict:
             "tick_ms": _percentiles(record.tick), "estimator_ms": _percentiles(record.estimator),
             "solves": int(record.solves.size), "solve_ms": _percentiles(record.solves),
             "solver_threads": record.solver_threads, "took_over": record.took_over,
+            "iterations_mean": float(record.solve_iterations.mean())
+            if record.solve_iterations.size else float("nan"),
             "dropped": record.dropped}  # fmt: skip
 
 
@@ -99,7 +101,8 @@ def serve_summary(record: ServeRecord) -> str:
         f"max {tick['max']:.3f}",
         f"estimator [ms]               p50 {est['p50']:.3f}, p99 {est['p99']:.3f}",
         *([f"solves (own process) [ms]    {f['solves']}: p50 {f['solve_ms']['p50']:.3f}, "
-           f"p99 {f['solve_ms']['p99']:.3f}, max {f['solve_ms']['max']:.3f}"]
+           f"p99 {f['solve_ms']['p99']:.3f}, max {f['solve_ms']['max']:.3f}, "
+           f"{f['iterations_mean']:.2f} iterations on average"]
           if f["solves"] else []),
         *(f"{topic} admitted {c['admitted']}, dropped "
           + (", ".join(f"{k} {v}" for k, v in c.items() if v and k != "admitted") or "none")
@@ -182,7 +185,8 @@ def write_serve_record(record: ServeRecord, out_dir: str | Path) -> list[Path]:
     write_atomic(paths[0], json.dumps(serve_figures(record), indent=2, default=float))
     write_atomic(paths[1], _npz(t=record.t, estimate=record.estimate, tau=record.tau,
                                 tick=record.tick, estimator=record.estimator,
-                                solves=record.solves, received=record.received,
+                                solves=record.solves, iterations=record.solve_iterations,
+                                received=record.received,
                                 answered=record.answered))  # fmt: skip
     return paths
 

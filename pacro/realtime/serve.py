@@ -94,6 +94,7 @@ class ServeRecord:
             process, or its build's default).
         took_over: On standby: the stamp of the first reading it answered itself [s]
             (``None``: it never took over, or it was not on standby).
+        solve_iterations: FDDP iterations of each solve (beside :attr:`solves`).
     """
 
     t: np.ndarray
@@ -111,6 +112,7 @@ class ServeRecord:
     answered: np.ndarray = field(default_factory=lambda: np.zeros(0))
     solver_threads: int | None = None
     took_over: float | None = None
+    solve_iterations: np.ndarray = field(default_factory=lambda: np.zeros(0, dtype=int))
 
 
 class ControllerServer:
@@ -159,6 +161,7 @@ class ControllerServer:
         adapt = getattr(prepared.controller, "adapt_inertia", None)
         self._adapt = adapt if armature.size else None
         self.solve_times: list[float] = []
+        self.solve_iterations: list[int] = []
         if solver is not None:
             from .solver import Forecast
 
@@ -221,7 +224,7 @@ class ControllerServer:
             f.predict(self.dt) if f.uneven else f.predict()
             f.update_joints(self.x0[:N_ARM])
             controller.step(f.state, 0.0)
-        self.solve_times = []
+        self.solve_times, self.solve_iterations = [], []
         for gate in self.gates.values():  # a new run: the robot's clock starts again
             gate.reset()
         while not self._readings.empty():
@@ -347,11 +350,12 @@ class ControllerServer:
         """A solution from the solver process becomes the acting policy."""
         if answer is None:
             raise SolverError("the solver process did not answer")
-        t, u, K, nominal, _, seconds = answer
+        t, u, K, nominal, iterations, seconds = answer
         self.active.u[:], self.active.K[:], self.active.nominal[:] = u, K, nominal
         self.start = round(t / self.dt)  # the step its plan starts from
         self.expected = seconds  # the next forecast's expectation
         self.solve_times.append(seconds)
+        self.solve_iterations.append(int(iterations))
 
     def _record(self, t, est, tau, tick, est_time, n, reason) -> ServeRecord:
         return ServeRecord(t[:n], est[:n], tau[:n], tick[:n], est_time[:n], reason,
@@ -360,7 +364,7 @@ class ControllerServer:
                            self.helpers.describe(), self._received[:n].copy(),
                            self._answered[:n].copy(),
                            None if self.solver is None else self.solver.threads,
-                           self.took_over)
+                           self.took_over, np.array(self.solve_iterations, dtype=int))
 
 
 def _joints_at(history: deque, stamp: float) -> np.ndarray:
