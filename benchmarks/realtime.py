@@ -61,9 +61,10 @@ def one(controller: str, task: str, seed: int, duration: float, out: Path, port:
 
 def _legs(out: Path) -> dict:
     """Reading -> torque in three legs, per reading answered, on the machine's one clock."""
+    dt = json.loads((out / "robot" / "summary.json").read_text())["settings"]["mpc"]["sim_dt"]
     with np.load(out / "robot" / "wall_clock.npz") as w, \
             np.load(out / "controller" / "controller.npz") as c:  # fmt: skip
-        sent = w["sent"][np.round(c["t"] / 0.002).astype(int)]
+        sent = w["sent"][np.round(c["t"] / dt).astype(int)]
         received, answered = c["received"], c["answered"]
     ok = np.isfinite(sent)
 

@@ -104,12 +104,13 @@ def realtime_priority(priority: int | None) -> str:
 
 
 @contextmanager
-def loop_thread(priority: int | None) -> Iterator[str]:
+def loop_thread(priority: int | None, helpers: HelperThreads | None = None) -> Iterator[str]:
     """The calling thread as a wall-clock loop's, for the ``with`` block; yields its scheduling.
 
     ``SCHED_FIFO`` at ``priority`` where the OS allows it (:func:`realtime_priority`), and
     Python's garbage collector off (a full collection can stall the loop for milliseconds;
-    the loops allocate little). Both are put back afterwards.
+    the loops allocate little). Both are put back afterwards, and so are the ``helpers``
+    (:class:`HelperThreads`) the block raised.
     """
     previous = (os.sched_getscheduler(0), os.sched_getparam(0)) \
         if hasattr(os, "sched_getscheduler") else None  # fmt: skip
@@ -120,6 +121,8 @@ def loop_thread(priority: int | None) -> Iterator[str]:
     try:
         yield scheduling
     finally:
+        if helpers is not None:
+            helpers.restore()
         gc.enable()
         gc.unfreeze()
         if previous is not None and scheduling.startswith("SCHED_FIFO"):
@@ -150,7 +153,7 @@ class HelperThreads:
     def take(self) -> str:
         """Raise the threads that exist now (again after a reconnect); what they run under."""
         if self.priority is None:
-            return "middleware threads normal (not asked)"
+            return self.describe()
         for tid, name in self.find().items():
             if tid in self._previous:
                 continue

@@ -169,7 +169,6 @@ class RobotStandIn:
         self._command: tuple[np.ndarray, float, float] | None = None  # tau, stamp, arrival
         self._ready = threading.Event()
         self._ended_by_peer = ""
-        self._sent: dict[float, float] = {}
         self._latency: deque = deque()
         self._sent_at = np.zeros(0)  # per step, when its reading went out (time.monotonic)
         link.subscribe("joint_commands", self._on_command)
@@ -181,9 +180,9 @@ class RobotStandIn:
             return
         now = time.monotonic()
         self._command = (np.clip(msg.tau, -self.limits, self.limits), msg.stamp, now)
-        sent = self._sent.get(msg.stamp)
-        if sent is not None:  # the reading it answers went out then (this process's clock)
-            self._latency.append(now - sent)
+        k, sent_at = round(msg.stamp / self.dt), self._sent_at
+        if 0 <= k < sent_at.size and sent_at[k] == sent_at[k]:  # its reading went out then
+            self._latency.append(now - sent_at[k])
 
     def _on_status(self, msg: Status) -> None:
         if msg.side == "controller" and msg.state == "ready":
@@ -204,11 +203,8 @@ class RobotStandIn:
 
         The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
-        with loop_thread(self.s.priority) as self.scheduling:
-            try:
-                return self._run()
-            finally:
-                self.helpers.restore()
+        with loop_thread(self.s.priority, self.helpers) as self.scheduling:
+            return self._run()
 
     def _run(self) -> RobotRecord:
         m, d = self.model, self.data
@@ -217,7 +213,7 @@ class RobotStandIn:
         q, v = np.zeros((n, m.nq)), np.zeros((n, m.nv))
         tau, tip, pivot = np.zeros((n, m.nu)), np.zeros((n, 3)), np.zeros((n, 3))
         mode, work = np.zeros(n, dtype=np.int8), np.zeros(n)
-        self._sent_at = np.full(n, np.nan)
+        self._sent_at = np.full(max(n, 1), np.nan)
         events: list[tuple[float, str]] = []
         mujoco.mj_resetData(m, d)
         d.qpos[:] = self.p.q0
@@ -237,9 +233,8 @@ class RobotStandIn:
                                     "stopped before a controller was ready"
                                     if self.stop.is_set() else "no controller came")
         self.helpers.take()  # the link is up: its threads exist now
-        self._sent.clear()
         self._send(0, x)
-        first = self._sent[0.0]
+        first = self._sent_at[0]
         while self._command is None:  # the pendulum is let go once the controller answers
             if self.stop.wait(0.002) or time.monotonic() - waited > self.s.start_timeout_s:
                 return self._record(t[:0], q[:0], v[:0], tau[:0], tip[:0], pivot[:0], mode[:0],
@@ -330,11 +325,8 @@ class RobotStandIn:
 
     def _publish_reading(self, k: int, reading: np.ndarray) -> None:
         stamp = k * self.dt
-        self._sent[stamp] = time.monotonic()
         if k < self._sent_at.size:
-            self._sent_at[k] = self._sent[stamp]
-        if len(self._sent) > 512:  # readings a command can still answer
-            self._sent.pop(next(iter(self._sent)))
+            self._sent_at[k] = time.monotonic()
         self.link.publish("joint_states", encode("joint_states", JointReading(
             stamp, np.array(reading), np.array(self.actuator.commanded))))  # fmt: skip
 

@@ -173,7 +173,6 @@ class ControllerServer:
         link.subscribe("joint_states", self._on_reading)
         link.subscribe("markers", self._on_markers)
         link.on_status(self._on_status)
-        self._active = not self.s.standby  # this side sends torques
         self._robot_holds = threading.Event()  # the robot said: safe hold
         self.took_over: float | None = None
 
@@ -206,11 +205,8 @@ class ControllerServer:
 
         The loop's thread runs as :func:`~pacro.realtime.clock.loop_thread` sets it up.
         """
-        with loop_thread(self.s.priority) as self.scheduling:
-            try:
-                return self._run()
-            finally:
-                self.helpers.restore()
+        with loop_thread(self.s.priority, self.helpers) as self.scheduling:
+            return self._run()
 
     def _run(self) -> ServeRecord:
         n = self.steps + 1
@@ -235,7 +231,7 @@ class ControllerServer:
         waited = time.monotonic()
         first = None
         waiting = "standby" if self.s.standby else "ready"  # the robot starts on "ready"
-        self._active, self.took_over = not self.s.standby, None
+        active, self.took_over = not self.s.standby, None  # active: this side sends torques
         self._robot_holds.clear()
         while first is None:  # ready, until the robot's first reading
             self._status(waiting)
@@ -312,11 +308,11 @@ class ControllerServer:
             else:
                 sent[:] = u
             np.clip(sent, -self.limits, self.limits, out=sent)
-            if not self._active and self._robot_holds.is_set():  # the active one is gone
-                self._active, self.took_over = True, stamp
+            if not active and self._robot_holds.is_set():  # the active one is gone
+                active, self.took_over = True, stamp
                 self._status("running", 1, f"took over at t = {stamp:.3f} s: the robot held "
                                            "safe")  # fmt: skip
-            if self._active:
+            if active:
                 f.apply(sent)
                 self.link.publish("joint_commands", encode("joint_commands",
                                                            TorqueCommand(stamp, sent.copy())))
